@@ -1,0 +1,60 @@
+"""The ``praxis`` command: a thin typer shell over library functions.
+
+Each subcommand lives in its own module of this package, builds a validated config, calls one library
+function and reports. Only :class:`~praxis_cli.errors.PraxisError` is caught; it becomes ``error: ...`` on
+stderr and the error's documented exit code (docs/CLI.md). Human output goes to stderr, ``--json`` output
+to stdout.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+from praxis_cli.cli import validate as validate_cmd
+from praxis_cli.cli.console import report_error
+from praxis_cli.errors import ExitCode, PraxisError
+
+
+def build_app() -> typer.Typer:
+    """Build the typer application with every subcommand registered explicitly."""
+    app = typer.Typer(
+        name="praxis",
+        no_args_is_help=True,
+        pretty_exceptions_enable=False,
+        add_completion=False,
+        help="One egocentric RGB-D demonstration to a verified keyframe skill for a G1 with Revo2 hands.",
+    )
+    app.command("validate")(validate_cmd.validate)
+    app.command("inspect")(validate_cmd.inspect)
+    return app
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``praxis`` and return its exit code (the console-script entry point)."""
+    app = build_app()
+    try:
+        app(args=argv, standalone_mode=False)
+    except PraxisError as err:
+        report_error(err)
+        return int(err.exit_code)
+    except typer.Exit as ex:
+        return int(ex.exit_code)
+    except SystemExit as ex:  # click's own usage errors
+        return int(ex.code or 0)
+    except Exception as ex:  # noqa: BLE001 - the click usage error types, reported without traceback
+        import click
+
+        if isinstance(ex, click.ClickException):
+            ex.show(file=sys.stderr)
+            return int(ExitCode.USAGE)
+        if isinstance(ex, click.exceptions.Abort):
+            return int(ExitCode.INTERNAL)
+        raise
+    return int(ExitCode.OK)
+
+
+def entrypoint() -> None:
+    """Console-script wrapper that exits with :func:`main`'s code."""
+    sys.exit(main())

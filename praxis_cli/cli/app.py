@@ -12,6 +12,7 @@ import sys
 
 import typer
 
+from praxis_cli.cli import probe as probe_cmd
 from praxis_cli.cli import validate as validate_cmd
 from praxis_cli.cli.console import report_error
 from praxis_cli.errors import ExitCode, PraxisError
@@ -28,30 +29,23 @@ def build_app() -> typer.Typer:
     )
     app.command("validate")(validate_cmd.validate)
     app.command("inspect")(validate_cmd.inspect)
+    app.command("probe")(probe_cmd.probe)
     return app
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run ``praxis`` and return its exit code (the console-script entry point)."""
-    app = build_app()
+    """Run ``praxis`` and return its exit code (the console-script entry point's body).
+
+    Usage errors are reported by the argument parser (exit 2); a :class:`PraxisError` becomes one
+    ``error: ...`` line and its documented exit code.
+    """
     try:
-        app(args=argv, standalone_mode=False)
+        build_app()(args=argv, prog_name="praxis")
     except PraxisError as err:
         report_error(err)
         return int(err.exit_code)
-    except typer.Exit as ex:
-        return int(ex.exit_code)
-    except SystemExit as ex:  # click's own usage errors
-        return int(ex.code or 0)
-    except Exception as ex:  # noqa: BLE001 - the click usage error types, reported without traceback
-        import click
-
-        if isinstance(ex, click.ClickException):
-            ex.show(file=sys.stderr)
-            return int(ExitCode.USAGE)
-        if isinstance(ex, click.exceptions.Abort):
-            return int(ExitCode.INTERNAL)
-        raise
+    except SystemExit as ex:
+        return ex.code if isinstance(ex.code, int) else int(ExitCode.OK if ex.code is None else ExitCode.INTERNAL)
     return int(ExitCode.OK)
 
 

@@ -9,10 +9,12 @@ configurations. Success means both residuals are under tolerance at the returned
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dposv
 
 from praxis_cli.errors import InvalidInputError
 from praxis_cli.geometry import SE3, SO3
@@ -28,8 +30,7 @@ _MAX_STEP_RAD = 0.5
 """Largest joint change in one iteration [rad] (a trust region that keeps far targets from overshooting)."""
 
 
-@dataclass(frozen=True)
-class IKResult:
+class IKResult(NamedTuple):
     """Outcome of one IK solve.
 
     Attributes:
@@ -118,7 +119,7 @@ class ArmKinematics:
         model, data, fid, _ = self._arm(side)
         pin.framesForwardKinematics(model, data, np.asarray(q, dtype=float))
         placement = data.oMf[fid]
-        return SE3.from_rotation_translation(SO3.from_matrix(placement.rotation), placement.translation)
+        return SE3(SO3(placement.rotation), placement.translation)  # pinocchio keeps R orthonormal
 
     def solve_ik(
         self,
@@ -139,72 +140,62 @@ class ArmKinematics:
             The result; ``success`` is False whenever a residual exceeds its tolerance.
         """
         model, data, fid, _ = self._arm(side)
-        target = pin.SE3(
-            np.array(target_T_robot_ee.rotation.as_matrix()), np.array(target_T_robot_ee.translation)
-        )
-        q0 = (
-            self.nominal(side)
-            if q_init is None
-            else np.clip(np.asarray(q_init, float), model.lowerPositionLimit, model.upperPositionLimit)
-        )
-        best, total = None, 0
-        rng = None
-        for attempt in range(options.max_restarts + 1):
-            if attempt:
-                rng = rng or np.random.default_rng(options.seed)
-                q0 = rng.uniform(model.lowerPositionLimit, model.upperPositionLimit)
-            q, pos, rot, iters = _dls(model, data, fid, target, q0, options)
+        target = pin.SE3(target_T_robot_ee.rotation.matrix, target_T_robot_ee.translation)
+        lo, hi = model.lowerPositionLimit, model.upperPositionLimit
+        q0 = self.nominal(side) if q_init is None else np.minimum(np.maximum(np.asarray(q_init, float), lo), hi)
+        q, pos, rot, total = _dls(model, data, fid, target, q0, options)
+        attempt, rng, best = 0, None, (q, pos, rot)
+        while not _within(pos, rot, options) and attempt < options.max_restarts:
+            attempt += 1
+            rng = rng or np.random.default_rng(options.seed)  # seeded per solve: deterministic results
+            q, pos, rot, iters = _dls(model, data, fid, target, rng.uniform(lo, hi), options)
             total += iters
-            if best is None or pos + 0.1 * rot < best[1] + 0.1 * best[2]:
+            if pos + 0.1 * rot < best[1] + 0.1 * best[2]:
                 best = (q, pos, rot)
-            if pos <= options.position_tolerance_m and rot <= options.rotation_tolerance_rad:
-                break
         q, pos, rot = best
         q.setflags(write=False)
-        ok = pos <= options.position_tolerance_m and rot <= options.rotation_tolerance_rad
-        return IKResult(bool(ok), q, float(pos), float(rot), total, attempt)
+        return IKResult(_within(pos, rot, options), q, pos, rot, total, attempt)
 
 
-def _residual(
-    model: pin.Model, data: pin.Data, fid: int, target: pin.SE3, q: np.ndarray
-) -> tuple[pin.SE3, np.ndarray]:
-    """Error at ``q``; also leaves the joint Jacobians of ``q`` in ``data`` (one kinematics pass)."""
-    pin.computeJointJacobians(model, data, q)
-    pin.updateFramePlacement(model, data, fid)
-    iMd = data.oMf[fid].actInv(target)
-    return iMd, pin.log6(iMd).vector
-
-
-def _converged(iMd: pin.SE3, err: np.ndarray, options: IKOptions) -> bool:
-    """Both residuals within tolerance (position: EE origin to target origin; rotation: angle)."""
-    pos = float(np.linalg.norm(iMd.translation))
-    return (
-        pos <= options.position_tolerance_m
-        and float(np.linalg.norm(err[3:])) <= options.rotation_tolerance_rad
-    )
+def _within(pos: float, rot: float, options: IKOptions) -> bool:
+    """Both residuals within tolerance: position [m] and rotation angle [rad]."""
+    return pos <= options.position_tolerance_m and rot <= options.rotation_tolerance_rad
 
 
 def _dls(
     model: pin.Model, data: pin.Data, fid: int, target: pin.SE3, q: np.ndarray, options: IKOptions
 ) -> tuple[np.ndarray, float, float, int]:
-    """One damped-least-squares descent from ``q``; returns (q, position err, rotation err, iterations)."""
+    """One damped-least-squares descent from ``q`` (updated in place); returns (q, position err, rotation err, iterations).
+
+    The loop is written for small per-call overhead (it runs once per keyframe, and in the 50 Hz loop):
+    squared residuals, an in-place damped diagonal and LAPACK's Cholesky solve (``dposv``) on the 6x6
+    system. The step is ``dq = A^T (A A^T + lambda I)^-1 e`` with ``A = Jlog6(iMd^-1) J_local``.
+    """
     lo, hi = model.lowerPositionLimit, model.upperPositionLimit
-    iMd, err = _residual(model, data, fid, target, q)
-    iters = 0
-    for iters in range(1, options.max_iterations + 1):
-        if _converged(iMd, err, options):
-            iters -= 1
+    pos_tol2, rot_tol2 = options.position_tolerance_m**2, options.rotation_tolerance_rad**2
+    kinematics, jacobians, placement, log6, jlog6, frame_jacobian = (
+        pin.forwardKinematics, pin.computeJointJacobians, pin.updateFramePlacement, pin.log6, pin.Jlog6,
+        pin.getFrameJacobian,
+    )
+    oMf, local, dot = data.oMf, pin.LOCAL, np.dot
+    for iters in range(options.max_iterations + 1):
+        kinematics(model, data, q)
+        placement(model, data, fid)
+        iMd = oMf[fid].actInv(target)
+        err = log6(iMd).vector  # (6,) (v, w) in the EE frame
+        t, w = iMd.translation, err[3:]
+        pos2, rot2 = dot(t, t), dot(w, w)
+        if (pos2 <= pos_tol2 and rot2 <= rot_tol2) or iters == options.max_iterations:
             break
-        J = pin.getFrameJacobian(model, data, fid, pin.LOCAL)
-        J = -pin.Jlog6(iMd.inverse()) @ J  # (6, n)
-        lam = options.damping + 1e-3 * float(err @ err)
-        dq = -J.T @ np.linalg.solve(J @ J.T + lam * np.eye(6), err)
-        step = float(np.max(np.abs(dq)))
+        jacobians(model, data)  # from the placements just computed
+        a = jlog6(iMd.inverse()) @ frame_jacobian(model, data, fid, local)  # (6, n)
+        m = a @ a.T
+        m.flat[::7] += options.damping + 1e-3 * (pos2 + rot2)
+        dq = a.T @ dposv(m, err)[1]
+        step = max(dq.max(), -dq.min())
         if step > _MAX_STEP_RAD:
             dq *= _MAX_STEP_RAD / step
-        q = np.clip(q + dq, lo, hi)
-        iMd, err = _residual(model, data, fid, target, q)
-    # Errors in the target frame: position of the EE relative to the target, and the rotation angle.
-    pos = float(np.linalg.norm(iMd.translation))
-    rot = float(np.linalg.norm(pin.log3(iMd.rotation)))
-    return q, pos, rot, iters
+        q += dq
+        np.maximum(q, lo, out=q)
+        np.minimum(q, hi, out=q)
+    return q, float(np.sqrt(pos2)), float(np.sqrt(rot2)), iters

@@ -73,8 +73,9 @@ HAND_MOUNT_RPY = {"left": (-math.pi / 2, 0.0, -math.pi / 2), "right": (math.pi /
 class Revo2LimitSet(enum.Enum):
     """Which published Revo2 joint-limit set to use.
 
-    ``DESCRIPTION`` (default): BrainCo's own ``brainco-description`` URDF. It is the tighter of the two,
-    so an angle valid under it is valid under either set.
+    ``DESCRIPTION`` (default): BrainCo's own ``brainco-description`` URDF, the hand maker's published model.
+    It is the tighter set for every finger and thumb flexion joint (1.41/1.63/1.03 rad against
+    1.4661/1.693/1.0472); only the thumb rotation (thumb_metacarpal) is wider, 1.57 against 1.5184 rad.
     ``RETARGET``: the set in BrainCo's ``Revo-Retargeting`` and Unitree's G1+BrainCo URDF.
     """
 

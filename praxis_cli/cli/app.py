@@ -9,9 +9,11 @@ to stdout.
 from __future__ import annotations
 
 import sys
+from typing import Annotated
 
 import typer
 
+from praxis_cli import __version__
 from praxis_cli.cli import probe as probe_cmd
 from praxis_cli.cli import validate as validate_cmd
 from praxis_cli.cli.console import report_error
@@ -27,10 +29,25 @@ def build_app() -> typer.Typer:
         add_completion=False,
         help="One egocentric RGB-D demonstration to a verified keyframe skill for a G1 with Revo2 hands.",
     )
+    app.callback()(_root)
     app.command("validate")(validate_cmd.validate)
     app.command("inspect")(validate_cmd.inspect)
     app.command("probe")(probe_cmd.probe)
     return app
+
+
+def _show_version(value: bool) -> None:
+    if value:
+        sys.stdout.write(f"praxis {__version__}\n")
+        raise typer.Exit()
+
+
+def _root(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_show_version, is_eager=True, help="Print the version and exit.")
+    ] = False,
+) -> None:
+    """One egocentric RGB-D demonstration to a verified keyframe skill for a G1 with Revo2 hands."""
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -102,3 +102,10 @@ def test_inspect_of_a_bad_file_exits_three(tmp_path: Path, capsys) -> None:
     path.write_text("[]")
     assert main(["inspect", str(path)]) == 3
     assert capsys.readouterr().err.startswith("error: ")
+
+
+def test_version_flag_prints_the_package_version(capsys) -> None:
+    from praxis_cli import __version__
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"praxis {__version__}"

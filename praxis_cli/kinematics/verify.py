@@ -152,3 +152,49 @@ def check_path(
     if not hits:
         worst = min(checker.check(q_a).min_clearance_m, checker.check(q_b).min_clearance_m)
     return PathCheck(not hits, float(worst), tuple(hits))
+
+
+def solve_ik_collision_free(
+    kin: ArmKinematics,
+    checker: SelfCollisionChecker,
+    target: SE3,
+    side: str,
+    q_init: np.ndarray | None,
+    base_q_full: np.ndarray,
+    options: IKOptions = IKOptions(),
+    attempts: int = 32,
+    candidates: int = 3,
+) -> tuple[IKResult, bool]:
+    """IK for ``side`` whose solution does not collide with the rest of the robot at ``base_q_full``.
+
+    The 7-DoF arm is redundant: an EE pose usually has other arm configurations (elbow up/out instead of
+    into the torso). The warm-started solution is kept when it is free; otherwise seeded restarts look for
+    up to ``candidates`` collision-free solutions and the one closest to ``q_init`` wins (continuity).
+
+    Returns:
+        The chosen result and whether it is collision-free (False: the warm solution, still colliding).
+    """
+    q_full = np.array(base_q_full, dtype=float)
+
+    def free(q: np.ndarray) -> bool:
+        set_arm(q_full, kin, side, q)
+        return not checker.in_collision(q_full)
+
+    first = kin.solve_ik(target, side, q_init, options)
+    if not first.success or free(first.q):
+        return first, first.success
+    reference = first.q if q_init is None else np.asarray(q_init, dtype=float)
+    single = IKOptions(options.position_tolerance_m, options.rotation_tolerance_rad, options.max_iterations,
+                       options.damping, 0, options.seed)
+    lo, hi = kin.limits(side)
+    rng = np.random.default_rng(options.seed)
+    found: list[IKResult] = []
+    for _ in range(attempts):
+        result = kin.solve_ik(target, side, rng.uniform(lo, hi), single)
+        if result.success and free(result.q):
+            found.append(result)
+            if len(found) >= candidates:
+                break
+    if not found:
+        return first, False
+    return min(found, key=lambda r: float(np.linalg.norm(r.q - reference))), True

@@ -309,7 +309,7 @@ _INERTIALS: dict[str, tuple[float, Vec3, tuple[float, float, float, float, float
 }
 
 # Our collision primitives (link frame). Sizes: joint offsets above; arm radii after Menagerie's cylinders
-# (r = 0.03 m); torso/pelvis/head boxes and spheres enclose the official meshes' extents by eye.
+# (r = 0.03 m); the torso and upper-arm capsules are Menagerie MJX's; pelvis and head enclose the meshes by eye.
 _LEFT_COLLISION: dict[str, tuple[Primitive, ...]] = {
     "left_hip_pitch_link": (Capsule((0, 0.015, -0.01), (0, 0.05, -0.03), 0.04),),
     "left_hip_roll_link": (Capsule((0.01, 0, -0.04), (0.025, 0, -0.10), 0.045),),
@@ -317,8 +317,8 @@ _LEFT_COLLISION: dict[str, tuple[Primitive, ...]] = {
     "left_knee_link": (Capsule((0, 0, -0.04), (0, 0, -0.27), 0.045),),
     "left_ankle_roll_link": (Box((0.035, 0, -0.02), (0.22, 0.07, 0.03)),),
     "left_shoulder_pitch_link": (Capsule((-0.015, 0.04, -0.01), (0.015, 0.04, -0.01), 0.032),),
-    "left_shoulder_roll_link": (Capsule((-0.004, 0.006, -0.035), (0, 0.006, -0.09), 0.033),),
-    "left_shoulder_yaw_link": (Capsule((0.005, 0, -0.02), (0.0158, 0, -0.075), 0.032),),
+    # Upper arm: one capsule on the yaw link reaching up through the roll link, as in Menagerie's MJX G1.
+    "left_shoulder_yaw_link": (Capsule((0, 0, -0.08), (0, 0, 0.05), 0.035),),
     "left_elbow_link": (Capsule((0.02, 0, -0.005), (0.1, 0.0019, -0.01), 0.03),),
     "left_wrist_roll_link": (Capsule((0.0, 0, 0), (0.038, 0, 0), 0.028),),
     "left_wrist_pitch_link": (Capsule((0.0, 0, 0), (0.046, 0, 0), 0.03),),
@@ -326,7 +326,9 @@ _LEFT_COLLISION: dict[str, tuple[Primitive, ...]] = {
 }
 _CENTRE_COLLISION: dict[str, tuple[Primitive, ...]] = {
     "pelvis": (Box((0, 0, -0.05), (0.14, 0.18, 0.14)),),
-    "torso_link": (Box((0, 0, 0.19), (0.14, 0.17, 0.28)),),
+    # Menagerie's MJX G1 torso capsule (unitree_g1/g1_mjx.xml): rounded at the shoulders, where a box is
+    # far too wide and makes ordinary reaches across the chest collide.
+    "torso_link": (Capsule((0.01, 0, 0.08), (0.01, 0, 0.2), 0.09),),
     "head_link": (Sphere((0.005, 0, 0.45), 0.075),),
 }
 

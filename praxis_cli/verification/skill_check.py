@@ -21,7 +21,7 @@ from praxis_cli.kinematics.hand import (
     motors_from_angles,
 )
 from praxis_cli.kinematics.ik import ArmKinematics, IKOptions
-from praxis_cli.kinematics.verify import check_path, set_arm, set_hand
+from praxis_cli.kinematics.verify import check_path, set_arm, set_hand, solve_ik_collision_free
 from praxis_cli.robots.assembly import FULL_JOINT_NAMES, SIDES
 from praxis_cli.robots.revo2 import Revo2LimitSet
 from praxis_cli.schema import Keyframe, Skill
@@ -77,11 +77,20 @@ def _hand_reasons(kf: Keyframe, previous: Keyframe | None, limit_set: Revo2Limit
     return reasons
 
 
-def _solve_arm(kin: ArmKinematics, side: str, kf: Keyframe, warm: np.ndarray | None, options: CheckOptions):
+def _solve_arm(kin: ArmKinematics, checker: SelfCollisionChecker, side: str, kf: Keyframe,
+               warm: np.ndarray | None, options: CheckOptions):
+    """Solve one keyframe: from its stored solution if it has one, else collision-aware from ``warm``."""
     stored = None
     if kf.ik is not None and tuple(kf.ik.joint_names) == kin.joint_names(side):
         stored = np.asarray(kf.ik.positions_rad)
-    result = kin.solve_ik(kf.T_robot_ee.to_se3(), side, stored if stored is not None else warm, options.ik)
+    target = kf.T_robot_ee.to_se3()
+    if stored is not None:
+        result = kin.solve_ik(target, side, stored, options.ik)
+    else:  # pick an arm configuration that keeps clear of the torso (the other arm at rest)
+        alone = {s: [] for s in SIDES}
+        alone[side] = [_Solved(kf.t_s, np.zeros(len(kin.joint_names(side))), np.asarray(kf.hand_angles_deg))]
+        base = _full_configuration(kf.t_s, kin, alone)
+        result, _ = solve_ik_collision_free(kin, checker, target, side, warm, base, options.ik)
     reasons = []
     if not result.success:
         reasons.append(
@@ -164,7 +173,7 @@ def check_skill(
         keyframes = getattr(skill.arms, side)
         warm = None
         for k, kf in enumerate(keyframes):
-            result, arm_reasons = _solve_arm(kin, side, kf, warm, options)
+            result, arm_reasons = _solve_arm(kin, checker, side, kf, warm, options)
             hand_reasons = _hand_reasons(kf, keyframes[k - 1] if k else None, limit_set, options)
             warm = result.q
             solved[side].append(_Solved(kf.t_s, np.asarray(result.q), np.asarray(kf.hand_angles_deg)))

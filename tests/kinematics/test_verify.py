@@ -48,3 +48,31 @@ def test_path_through_the_torso_is_detected(tools) -> None:
     assert check_path(checker, q_a, q_a).collision_free
     path = check_path(checker, q_a, q_b)
     assert not path.collision_free and path.colliding_at[-1] == 1.0
+
+
+def test_collision_free_ik_finds_another_arm_branch_when_the_first_hits_the_torso() -> None:
+    from praxis_cli.geometry import SO3
+    from praxis_cli.kinematics.collision import SelfCollisionChecker, zero_configuration
+    from praxis_cli.kinematics.ik import ArmKinematics
+    from praxis_cli.kinematics.verify import set_arm, solve_ik_collision_free
+
+    kin, checker = ArmKinematics(), SelfCollisionChecker()
+    rng = np.random.default_rng(0)
+    base = zero_configuration()
+    tried = 0
+    for _ in range(400):
+        target = SE3(SO3.from_rpy(rng.uniform(-1, 1) + np.pi / 2, rng.uniform(-0.5, 0.5), rng.uniform(-1, 1)),
+                     np.array([rng.uniform(0.25, 0.45), rng.uniform(-0.1, 0.25), rng.uniform(-0.1, 0.2)]))
+        first = kin.solve_ik(target, "left")
+        q = base.copy()
+        set_arm(q, kin, "left", first.q)
+        if not first.success or not checker.in_collision(q):
+            continue
+        tried += 1
+        result, free = solve_ik_collision_free(kin, checker, target, "left", None, base)
+        if free:
+            set_arm(q, kin, "left", result.q)
+            assert result.success and not checker.in_collision(q)
+            assert kin.forward(result.q, "left").distance_to(target)[0] < 1e-4
+            return
+    raise AssertionError(f"no colliding-then-repaired target among {tried} colliding ones")

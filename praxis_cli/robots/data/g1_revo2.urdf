@@ -264,8 +264,12 @@
       <mass value="6.78"/>
       <inertia ixx="0.05905" ixy="3.3302e-05" ixz="-0.0017715" iyy="0.047014" iyz="-2.2399e-05" izz="0.025652"/>
     </inertial>
-    <visual><origin xyz="0.0 0.0 0.19" rpy="0.0 0.0 0.0"/><geometry><box size="0.14 0.17 0.28"/></geometry></visual>
-    <collision><origin xyz="0.0 0.0 0.19" rpy="0.0 0.0 0.0"/><geometry><box size="0.14 0.17 0.28"/></geometry></collision>
+    <visual><origin xyz="0.01 0.0 0.14" rpy="0.0 0.0 -1.5707963267948966"/><geometry><cylinder radius="0.09" length="0.12000000000000001"/></geometry></visual>
+    <collision><origin xyz="0.01 0.0 0.14" rpy="0.0 0.0 -1.5707963267948966"/><geometry><cylinder radius="0.09" length="0.12000000000000001"/></geometry></collision>
+    <visual><origin xyz="0.01 0.0 0.08" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.09"/></geometry></visual>
+    <collision><origin xyz="0.01 0.0 0.08" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.09"/></geometry></collision>
+    <visual><origin xyz="0.01 0.0 0.2" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.09"/></geometry></visual>
+    <collision><origin xyz="0.01 0.0 0.2" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.09"/></geometry></collision>
   </link>
   <joint name="waist_pitch_joint" type="revolute">
     <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
@@ -314,12 +318,6 @@
       <mass value="0.643"/>
       <inertia ixx="0.0006177" ixy="-1e-06" ixz="8.7e-06" iyy="0.0006912" iyz="-5.3e-06" izz="0.0003894"/>
     </inertial>
-    <visual><origin xyz="-0.002 0.006 -0.0625" rpy="3.0689931998592987 0.0 1.5707963267948966"/><geometry><cylinder radius="0.033" length="0.05514526271584894"/></geometry></visual>
-    <collision><origin xyz="-0.002 0.006 -0.0625" rpy="3.0689931998592987 0.0 1.5707963267948966"/><geometry><cylinder radius="0.033" length="0.05514526271584894"/></geometry></collision>
-    <visual><origin xyz="-0.004 0.006 -0.035" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.033"/></geometry></visual>
-    <collision><origin xyz="-0.004 0.006 -0.035" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.033"/></geometry></collision>
-    <visual><origin xyz="0.0 0.006 -0.09" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.033"/></geometry></visual>
-    <collision><origin xyz="0.0 0.006 -0.09" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.033"/></geometry></collision>
   </link>
   <joint name="left_shoulder_roll_joint" type="revolute">
     <origin xyz="0.0 0.038 -0.013831" rpy="-0.27925 0.0 0.0"/>
@@ -334,12 +332,12 @@
       <mass value="0.734"/>
       <inertia ixx="0.0009988" ixy="7.9e-06" ixz="0.0001412" iyy="0.0010605" iyz="-2.86e-05" izz="0.0004354"/>
     </inertial>
-    <visual><origin xyz="0.010400000000000001 0.0 -0.0475" rpy="2.947696029776111 0.0 1.5707963267948966"/><geometry><cylinder radius="0.032" length="0.05605033452174928"/></geometry></visual>
-    <collision><origin xyz="0.010400000000000001 0.0 -0.0475" rpy="2.947696029776111 0.0 1.5707963267948966"/><geometry><cylinder radius="0.032" length="0.05605033452174928"/></geometry></collision>
-    <visual><origin xyz="0.005 0.0 -0.02" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.032"/></geometry></visual>
-    <collision><origin xyz="0.005 0.0 -0.02" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.032"/></geometry></collision>
-    <visual><origin xyz="0.0158 0.0 -0.075" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.032"/></geometry></visual>
-    <collision><origin xyz="0.0158 0.0 -0.075" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.032"/></geometry></collision>
+    <visual><origin xyz="0.0 0.0 -0.015" rpy="0.0 0.0 -1.5707963267948966"/><geometry><cylinder radius="0.035" length="0.13"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 -0.015" rpy="0.0 0.0 -1.5707963267948966"/><geometry><cylinder radius="0.035" length="0.13"/></geometry></collision>
+    <visual><origin xyz="0.0 0.0 -0.08" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.035"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 -0.08" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.035"/></geometry></collision>
+    <visual><origin xyz="0.0 0.0 0.05" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.035"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 0.05" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.035"/></geometry></collision>
   </link>
   <joint name="left_shoulder_yaw_joint" type="revolute">
     <origin xyz="0.0 0.00624 -0.1032" rpy="0.0 0.0 0.0"/>
@@ -454,12 +452,6 @@
       <mass value="0.643"/>
       <inertia ixx="0.0006177" ixy="1e-06" ixz="8.7e-06" iyy="0.0006912" iyz="5.3e-06" izz="0.0003894"/>
     </inertial>
-    <visual><origin xyz="-0.002 -0.006 -0.0625" rpy="3.0689931998592987 0.0 1.5707963267948966"/><geometry><cylinder radius="0.033" length="0.05514526271584894"/></geometry></visual>
-    <collision><origin xyz="-0.002 -0.006 -0.0625" rpy="3.0689931998592987 0.0 1.5707963267948966"/><geometry><cylinder radius="0.033" length="0.05514526271584894"/></geometry></collision>
-    <visual><origin xyz="-0.004 -0.006 -0.035" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.033"/></geometry></visual>
-    <collision><origin xyz="-0.004 -0.006 -0.035" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.033"/></geometry></collision>
-    <visual><origin xyz="0.0 -0.006 -0.09" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.033"/></geometry></visual>
-    <collision><origin xyz="0.0 -0.006 -0.09" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.033"/></geometry></collision>
   </link>
   <joint name="right_shoulder_roll_joint" type="revolute">
     <origin xyz="0.0 -0.038 -0.013831" rpy="0.27925 0.0 0.0"/>
@@ -474,12 +466,12 @@
       <mass value="0.734"/>
       <inertia ixx="0.0009988" ixy="-7.9e-06" ixz="0.0001412" iyy="0.0010605" iyz="2.86e-05" izz="0.0004354"/>
     </inertial>
-    <visual><origin xyz="0.010400000000000001 0.0 -0.0475" rpy="2.947696029776111 0.0 1.5707963267948966"/><geometry><cylinder radius="0.032" length="0.05605033452174928"/></geometry></visual>
-    <collision><origin xyz="0.010400000000000001 0.0 -0.0475" rpy="2.947696029776111 0.0 1.5707963267948966"/><geometry><cylinder radius="0.032" length="0.05605033452174928"/></geometry></collision>
-    <visual><origin xyz="0.005 0.0 -0.02" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.032"/></geometry></visual>
-    <collision><origin xyz="0.005 0.0 -0.02" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.032"/></geometry></collision>
-    <visual><origin xyz="0.0158 0.0 -0.075" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.032"/></geometry></visual>
-    <collision><origin xyz="0.0158 0.0 -0.075" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.032"/></geometry></collision>
+    <visual><origin xyz="0.0 0.0 -0.015" rpy="0.0 0.0 -1.5707963267948966"/><geometry><cylinder radius="0.035" length="0.13"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 -0.015" rpy="0.0 0.0 -1.5707963267948966"/><geometry><cylinder radius="0.035" length="0.13"/></geometry></collision>
+    <visual><origin xyz="0.0 0.0 -0.08" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.035"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 -0.08" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.035"/></geometry></collision>
+    <visual><origin xyz="0.0 0.0 0.05" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.035"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 0.05" rpy="0.0 0.0 0.0"/><geometry><sphere radius="0.035"/></geometry></collision>
   </link>
   <joint name="right_shoulder_yaw_joint" type="revolute">
     <origin xyz="0.0 -0.00624 -0.1032" rpy="0.0 0.0 0.0"/>

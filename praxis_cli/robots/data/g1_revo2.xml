@@ -81,7 +81,7 @@
           <body name="torso_link" pos="0.0 0.0 0.0" euler="0.0 0.0 0.0">
             <joint name="waist_pitch_joint" class="g1" axis="0.0 1.0 0.0" range="-0.52 0.52" actuatorfrcrange="-35.0 35.0"/>
             <inertial pos="0.000931 0.000346 0.15082" mass="6.78" fullinertia="0.05905 0.047014 0.025652 3.3302e-05 -0.0017715 -2.2399e-05"/>
-            <geom type="box" pos="0.0 0.0 0.19" size="0.07 0.085 0.14"/>
+            <geom type="capsule" fromto="0.01 0.0 0.08 0.01 0.0 0.2" size="0.09"/>
             <site name="d435_link" pos="0.0576235 0.01753 0.42987" euler="0.0 0.8307767239493009 0.0"/>
             <site name="d435_optical_frame" pos="0.0576235 0.01753 0.42987" euler="-2.4015730507441972 4.521734846053785e-17 -1.5707963267948966"/>
             <site name="imu_in_torso" pos="-0.03959 -0.00224 0.14792" euler="0.0 0.0 0.0"/>
@@ -96,11 +96,10 @@
               <body name="left_shoulder_roll_link" pos="0.0 0.038 -0.013831" euler="-0.27925 0.0 0.0">
                 <joint name="left_shoulder_roll_joint" class="g1" axis="1.0 0.0 0.0" range="-1.5882 2.2515" actuatorfrcrange="-25.0 25.0"/>
                 <inertial pos="-0.000227 0.00727 -0.063243" mass="0.643" fullinertia="0.0006177 0.0006912 0.0003894 -1e-06 8.7e-06 -5.3e-06"/>
-                <geom type="capsule" fromto="-0.004 0.006 -0.035 0.0 0.006 -0.09" size="0.033"/>
                 <body name="left_shoulder_yaw_link" pos="0.0 0.00624 -0.1032" euler="0.0 0.0 0.0">
                   <joint name="left_shoulder_yaw_joint" class="g1" axis="0.0 0.0 1.0" range="-2.618 2.618" actuatorfrcrange="-25.0 25.0"/>
                   <inertial pos="0.010773 -0.002949 -0.072009" mass="0.734" fullinertia="0.0009988 0.0010605 0.0004354 7.9e-06 0.0001412 -2.86e-05"/>
-                  <geom type="capsule" fromto="0.005 0.0 -0.02 0.0158 0.0 -0.075" size="0.032"/>
+                  <geom type="capsule" fromto="0.0 0.0 -0.08 0.0 0.0 0.05" size="0.035"/>
                   <body name="left_elbow_link" pos="0.015783 0.0 -0.080518" euler="0.0 0.0 0.0">
                     <joint name="left_elbow_joint" class="g1" axis="0.0 1.0 0.0" range="-1.0472 2.0944" actuatorfrcrange="-25.0 25.0"/>
                     <inertial pos="0.064956 0.004454 -0.010062" mass="0.6" fullinertia="0.0002891 0.0004152 0.0004197 6.53e-05 1.72e-05 -5.6e-06"/>
@@ -201,11 +200,10 @@
               <body name="right_shoulder_roll_link" pos="0.0 -0.038 -0.013831" euler="0.27925 0.0 0.0">
                 <joint name="right_shoulder_roll_joint" class="g1" axis="1.0 0.0 0.0" range="-2.2515 1.5882" actuatorfrcrange="-25.0 25.0"/>
                 <inertial pos="-0.000227 -0.00727 -0.063243" mass="0.643" fullinertia="0.0006177 0.0006912 0.0003894 1e-06 8.7e-06 5.3e-06"/>
-                <geom type="capsule" fromto="-0.004 -0.006 -0.035 0.0 -0.006 -0.09" size="0.033"/>
                 <body name="right_shoulder_yaw_link" pos="0.0 -0.00624 -0.1032" euler="0.0 0.0 0.0">
                   <joint name="right_shoulder_yaw_joint" class="g1" axis="0.0 0.0 1.0" range="-2.618 2.618" actuatorfrcrange="-25.0 25.0"/>
                   <inertial pos="0.010773 0.002949 -0.072009" mass="0.734" fullinertia="0.0009988 0.0010605 0.0004354 -7.9e-06 0.0001412 2.86e-05"/>
-                  <geom type="capsule" fromto="0.005 0.0 -0.02 0.0158 0.0 -0.075" size="0.032"/>
+                  <geom type="capsule" fromto="0.0 0.0 -0.08 0.0 0.0 0.05" size="0.035"/>
                   <body name="right_elbow_link" pos="0.015783 0.0 -0.080518" euler="0.0 0.0 0.0">
                     <joint name="right_elbow_joint" class="g1" axis="0.0 1.0 0.0" range="-1.0472 2.0944" actuatorfrcrange="-25.0 25.0"/>
                     <inertial pos="0.064956 -0.004454 -0.010062" mass="0.6" fullinertia="0.0002891 0.0004152 0.0004197 -6.53e-05 1.72e-05 5.6e-06"/>
@@ -378,9 +376,8 @@
     <exclude body1="left_ring_proximal_link" body2="left_thumb_distal_link"/>
     <exclude body1="left_ring_proximal_link" body2="left_thumb_metacarpal_link"/>
     <exclude body1="left_ring_proximal_link" body2="left_thumb_proximal_link"/>
-    <exclude body1="left_shoulder_pitch_link" body2="left_shoulder_roll_link"/>
+    <exclude body1="left_shoulder_pitch_link" body2="left_shoulder_yaw_link"/>
     <exclude body1="left_shoulder_pitch_link" body2="torso_link"/>
-    <exclude body1="left_shoulder_roll_link" body2="left_shoulder_yaw_link"/>
     <exclude body1="left_thumb_distal_link" body2="left_thumb_metacarpal_link"/>
     <exclude body1="left_thumb_distal_link" body2="left_thumb_proximal_link"/>
     <exclude body1="left_thumb_metacarpal_link" body2="left_thumb_proximal_link"/>
@@ -460,9 +457,8 @@
     <exclude body1="right_ring_proximal_link" body2="right_thumb_distal_link"/>
     <exclude body1="right_ring_proximal_link" body2="right_thumb_metacarpal_link"/>
     <exclude body1="right_ring_proximal_link" body2="right_thumb_proximal_link"/>
-    <exclude body1="right_shoulder_pitch_link" body2="right_shoulder_roll_link"/>
+    <exclude body1="right_shoulder_pitch_link" body2="right_shoulder_yaw_link"/>
     <exclude body1="right_shoulder_pitch_link" body2="torso_link"/>
-    <exclude body1="right_shoulder_roll_link" body2="right_shoulder_yaw_link"/>
     <exclude body1="right_thumb_distal_link" body2="right_thumb_metacarpal_link"/>
     <exclude body1="right_thumb_distal_link" body2="right_thumb_proximal_link"/>
     <exclude body1="right_thumb_metacarpal_link" body2="right_thumb_proximal_link"/>

@@ -1,0 +1,232 @@
+"""``MujocoSimBackend``: the task scene with the G1 + Revo2 in MuJoCo physics, behind the runtime's Backend.
+
+One control tick (20 ms) is ten 2 ms physics steps. Each step the whole-body controller moves the floating
+base (kinematic base, ``backends/wbc.py``), the Revo2 motor targets slew toward their commands at the
+joints' velocity limits, and MuJoCo integrates the arms, waist, hands, objects and contacts. Arm and
+waist targets go straight to their position actuators (``actuators.py``); the legs hold the standing
+posture of the commanded pelvis height (``legs.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from praxis_cli.backends.limits import (
+    angles_from_motor_commands,
+    arm_joints,
+    clip_command,
+    joint_ranges,
+    motor_joint_names,
+    motor_positions_from_angles,
+)
+from praxis_cli.backends.sim.camera import HeadCameraRenderer, ensure_headless_gl
+from praxis_cli.backends.sim.legs import standing_leg_posture
+from praxis_cli.backends.sim.options import SimOptions
+from praxis_cli.backends.sim.scene import HEAD_CAMERA, build_sim_spec
+from praxis_cli.backends.sim.state import SimIndex, pelvis_pose, write_base
+from praxis_cli.backends.sim.tactile import FingertipTactile
+from praxis_cli.errors import BackendUnavailableError
+from praxis_cli.geometry import SE3, SO3, Side
+from praxis_cli.robots import FULL_JOINT_NAMES, WAIST_JOINT_NAMES
+from praxis_cli.runtime.interface import (
+    CONTROL_DT_S,
+    BaseState,
+    CameraFrame,
+    Command,
+    Observation,
+    StartPose,
+)
+from praxis_cli.tasks import Layout, TaskDefinition
+
+
+class MujocoSimBackend:
+    """The MuJoCo simulator backend (Backend + GroundTruth).
+
+    Args:
+        task: The task whose scene is simulated.
+        layout: Initial object poses (robot frame); the task's default layout when None.
+        options: Simulator settings.
+
+    The constructor only stores its arguments; :meth:`connect` builds and compiles the model.
+    """
+
+    name = "sim"
+
+    def __init__(
+        self, task: TaskDefinition, layout: Layout | None = None, options: SimOptions | None = None
+    ) -> None:
+        self.task = task
+        self.layout = layout or task.default_layout()
+        self.options = options or SimOptions()
+        self.model = self.data = None
+        self._camera: HeadCameraRenderer | None = None
+        self.start = StartPose()
+        """Start pose relative to the layout's ready pose; set before ``connect`` (navigation protocols)."""
+
+    # -- lifecycle ---------------------------------------------------------------------------------
+    def connect(self) -> None:
+        """Build, compile and reset the simulation (idempotent)."""
+        if self.model is not None:
+            return
+        ensure_headless_gl()  # before the first ``import mujoco``, which picks the GL backend
+        import mujoco
+
+        try:
+            spec = build_sim_spec(self.task, self.layout, self.options)
+            spec.option.timestep = self.options.physics_timestep_s
+            self.model = spec.compile()
+        except (ValueError, RuntimeError) as exc:
+            raise BackendUnavailableError(f"cannot compile the {self.task.name} simulation: {exc}") from exc
+        self.data = mujoco.MjData(self.model)
+        self._index = SimIndex(self.model, self.task)
+        self._tactile = FingertipTactile(self.model)
+        self._steps_per_tick = max(1, round(CONTROL_DT_S / self.options.physics_timestep_s))
+        self._reset()
+
+    def _reset(self) -> None:
+        import mujoco
+
+        mujoco.mj_resetData(self.model, self.data)
+        self._wbc = self.options.make_whole_body()
+        self._wbc.reset(pelvis_pose(self.data, self._index) @ self.start.T_ready_start())
+        write_base(self.data, self._index, self._wbc.state())
+        self._base_command = None
+        self._hand_targets = {s: np.zeros(6) for s in Side}  # actuated joint targets [rad]
+        self._targets = {name: 0.0 for name in self._index.actuator}  # actuator name -> target [rad]
+        self._targets.update(standing_leg_posture(self._wbc.state().height_m))
+        self.data.ctrl[:] = [self._targets[n] for n in self._index.actuator_names]
+        mujoco.mj_forward(self.model, self.data)
+
+    def close(self) -> None:
+        """Release the renderer and the model (idempotent)."""
+        if self._camera is not None:
+            self._camera.close()
+            self._camera = None
+        self.model = self.data = None
+
+    def __enter__(self) -> MujocoSimBackend:
+        self.connect()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def _require(self) -> None:
+        if self.model is None:
+            raise BackendUnavailableError("the sim backend is not connected, expected connect() first")
+
+    # -- I/O -----------------------------------------------------------------------------------------
+    def command(self, command: Command) -> Command:
+        """Clip ``command`` to the limits and queue it for the next tick; returns the clipped command."""
+        self._require()
+        sent = clip_command(command)
+        for side, q in sent.arm_q.items():
+            self._targets.update(zip(arm_joints(side), q.tolist(), strict=True))
+        if sent.waist_q is not None:
+            self._targets.update(zip(WAIST_JOINT_NAMES, sent.waist_q.tolist(), strict=True))
+        for side, motors in sent.hand_motors.items():
+            self._hand_targets[side] = angles_from_motor_commands(side, motors)
+        self._base_command = sent.base
+        return sent
+
+    def tick(self) -> float:
+        """Advance one 20 ms control tick; returns the simulation time [s]."""
+        import mujoco
+
+        self._require()
+        m, d = self.model, self.data
+        self._targets.update(standing_leg_posture(self._wbc.state().height_m))
+        for _ in range(self._steps_per_tick):
+            self._wbc.update(self._base_command, m.opt.timestep)
+            base = self._wbc.state()
+            self._slew_hands(m.opt.timestep)
+            d.ctrl[:] = [self._targets[n] for n in self._index.actuator_names]
+            if self._wbc.kinematic:
+                write_base(d, self._index, base)
+            mujoco.mj_step(m, d)
+            if self._wbc.kinematic:
+                write_base(d, self._index, base)
+        mujoco.mj_forward(m, d)
+        return float(d.time)
+
+    def _slew_hands(self, dt: float) -> None:
+        """Move each Revo2 motor's joint target toward its command at the joint's velocity limit."""
+        ranges = joint_ranges()
+        for side in Side:
+            names = motor_joint_names(side)
+            current = np.array([self._targets[n] for n in names])
+            limit = np.array([ranges[n].velocity for n in names]) * dt
+            step = np.clip(self._hand_targets[side] - current, -limit, limit)
+            self._targets.update(zip(names, (current + step).tolist(), strict=True))
+
+    def observe(self) -> Observation:
+        """Joint states, hand motor positions, fingertip tactile and base odometry at the current tick."""
+        self._require()
+        d, idx = self.data, self._index
+        q = {n: float(d.qpos[idx.qpos[n]]) for n in FULL_JOINT_NAMES}
+        dq = {n: float(d.qvel[idx.dof[n]]) for n in FULL_JOINT_NAMES}
+        motors = {
+            s: motor_positions_from_angles(s, np.array([q[n] for n in motor_joint_names(s)])) for s in Side
+        }
+        for m in motors.values():
+            m.setflags(write=False)
+        return Observation(
+            t_s=float(d.time),
+            q=q,
+            dq=dq,
+            hand_motors=motors,
+            tactile=self._tactile.read(self.model, d),
+            base=self._base_state(),
+        )
+
+    def _base_state(self) -> BaseState:
+        """Pelvis pose from the simulation, velocity from the whole-body controller."""
+        T = pelvis_pose(self.data, self._index)
+        return BaseState(
+            T_world_pelvis=T, velocity=self._wbc.state().velocity, height_m=float(T.translation[2])
+        )
+
+    def capture(self) -> CameraFrame:
+        """Render the head camera (RGB + depth in mm) at the current state."""
+        self._require()
+        if self._camera is None:
+            o = self.options
+            self._camera = HeadCameraRenderer(
+                self.model, HEAD_CAMERA, o.intrinsics, shadows=o.shadows, depth_range_m=o.depth_range_m
+            )
+        rgb, depth = self._camera.render(self.data)
+        for a in (rgb, depth):
+            a.setflags(write=False)
+        return CameraFrame(
+            t_s=float(self.data.time),
+            color_rgb=rgb,
+            depth_mm=depth,
+            intrinsics=replace(self.options.intrinsics),
+            T_robot_camera=self.T_robot_camera(),
+        )
+
+    def T_robot_camera(self) -> SE3:
+        """The colour optical frame in the robot (pelvis) frame, from the simulated torso pose."""
+        cam = self._index.camera
+        R = self.data.cam_xmat[cam].reshape(3, 3) @ SO3.from_rpy(np.pi, 0.0, 0.0).as_matrix()
+        T_world_camera = SE3.from_rotation_translation(SO3.from_matrix(R), self.data.cam_xpos[cam])
+        return pelvis_pose(self.data, self._index).inverse() @ T_world_camera
+
+    # -- ground truth ----------------------------------------------------------------------------
+    def object_poses(self) -> dict[str, SE3]:
+        """``T_robot_object`` of every task object and the fixture, robot = the current pelvis."""
+        self._require()
+        T_pelvis_world = pelvis_pose(self.data, self._index).inverse()
+        out = {}
+        for name, body in self._index.objects.items():
+            R = SO3.from_quat_wxyz(self.data.xquat[body])
+            out[name] = T_pelvis_world @ SE3.from_rotation_translation(R, self.data.xpos[body])
+        return out
+
+    @property
+    def time_s(self) -> float:
+        """Simulation time [s]."""
+        self._require()
+        return float(self.data.time)

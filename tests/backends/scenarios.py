@@ -1,0 +1,68 @@
+"""Scripted motions shared by the backend tests: joint-space reaches and the Hand Over cup grasp."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from praxis_cli.geometry import SE3, SO3, Side
+from praxis_cli.kinematics import ArmKinematics
+from praxis_cli.runtime.interface import Backend, Command
+from praxis_cli.tasks import Layout
+from praxis_cli.tasks.fixtures import TABLE_TOP_Z
+
+OPEN_THUMB_OPPOSED = np.array([0, 1000, 0, 0, 0, 0])
+"""Fingers open, thumb metacarpal rotated into opposition (SDK motor order)."""
+CLOSED = np.array([1000, 1000, 1000, 1000, 1000, 1000])
+
+# Right-hand side grasp of the upright cup, found by a small search (see docs/SIMULATOR.md): palm facing
+# the cup and rolled 75 deg palm-down, the cup axis 8 cm along the fingers and 4.5 cm off the palm
+# frame, 4 cm above the table.
+GRASP_ROLL_RAD = np.deg2rad(75.0)
+GRASP_DEPTH_M, GRASP_PALM_M, GRASP_HEIGHT_M = 0.08, 0.045, 0.04
+
+
+def hold(backend: Backend, seconds: float, command: Command | None = None) -> None:
+    """Tick for ``seconds`` [s], sending ``command`` (or nothing) every tick."""
+    for _ in range(round(seconds / 0.02)):
+        if command is not None:
+            backend.command(command)
+        backend.tick()
+
+
+def move_arm(backend: Backend, side: Side, q_from: np.ndarray, q_to: np.ndarray, seconds: float) -> None:
+    """Smoothstep joint-space move of one arm over ``seconds`` [s]."""
+    n = round(seconds / 0.02)
+    for i in range(1, n + 1):
+        s = i / n
+        s = 3 * s * s - 2 * s**3
+        backend.command(Command({side: (1 - s) * q_from + s * q_to}, None, {}, None))
+        backend.tick()
+
+
+def cup_grasp_waypoints(layout: Layout) -> list[np.ndarray]:
+    """Right-arm joint targets (7,) [rad]: pre-grasp 10 cm and 5 cm out, grasp, lifted 10 cm."""
+    cup = layout["cup"].translation
+    c, s = np.cos(GRASP_ROLL_RAD), np.sin(GRASP_ROLL_RAD)
+    x, z = np.array([1.0, 0.0, 0.0]), np.array([0.0, c, -s])
+    R = SO3.from_matrix(np.stack([x, np.cross(z, x), z], axis=1))
+    axis = np.array([cup[0], cup[1], TABLE_TOP_Z + GRASP_HEIGHT_M])
+    grasp = SE3.from_rotation_translation(R, axis - GRASP_DEPTH_M * x - GRASP_PALM_M * z)
+    targets = [SE3.from_translation(-off * z) @ grasp for off in (0.10, 0.05, 0.0)]
+    targets.append(SE3.from_translation((0.0, 0.0, 0.10)) @ grasp)
+    kin, q, out = ArmKinematics(), None, []
+    for T in targets:
+        result = kin.solve_ik(T, "right", q_init=q)
+        assert result.success, T
+        q = np.array(result.q)
+        out.append(q)
+    return out
+
+
+def close_on_cup(backend: Backend, waypoints: list[np.ndarray]) -> None:
+    """Reach the cup with the hand open, then close it (2.0 + 1.6 + 1.0 s)."""
+    backend.command(Command({}, None, {Side.RIGHT: OPEN_THUMB_OPPOSED}, None))
+    move_arm(backend, Side.RIGHT, np.zeros(7), waypoints[0], 1.5)
+    move_arm(backend, Side.RIGHT, waypoints[0], waypoints[1], 0.8)
+    move_arm(backend, Side.RIGHT, waypoints[1], waypoints[2], 0.8)
+    backend.command(Command({}, None, {Side.RIGHT: CLOSED}, None))
+    hold(backend, 1.0)

@@ -1,0 +1,144 @@
+"""MuJoCo-specific behaviour of the simulator backend: the scene, grasping, the camera, determinism."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from praxis_cli.backends import MujocoSimBackend, SimOptions, scaled_intrinsics
+from praxis_cli.backends.limits import motor_joint_names
+from praxis_cli.geometry import Side
+from praxis_cli.recording import Intrinsics
+from praxis_cli.runtime.interface import BaseCommand, Command
+from praxis_cli.tasks import get_task
+from praxis_cli.tasks.camera import project
+from praxis_cli.tasks.fixtures import TABLE_TOP_Z
+from tests.backends.scenarios import close_on_cup, cup_grasp_waypoints, hold, move_arm
+
+TASK = get_task("hand_over")
+SMALL = scaled_intrinsics(160, 120)
+
+
+def _sim(**options) -> MujocoSimBackend:
+    return MujocoSimBackend(TASK, options=SimOptions(**{"intrinsics": SMALL, **options}))
+
+
+def _warnings(backend: MujocoSimBackend) -> dict[int, int]:
+    return {i: int(w.number) for i, w in enumerate(backend.data.warning) if w.number}
+
+
+def test_scene_steps_two_seconds_without_warnings_and_the_robot_stays_up():
+    with _sim() as b:
+        hold(b, 2.0)
+        obs = b.observe()
+        assert _warnings(b) == {}
+        assert obs.base.height_m == pytest.approx(0.793, abs=1e-4)
+        assert obs.base.T_world_pelvis.rotation.log() == pytest.approx(np.zeros(3), abs=1e-6)
+        assert max(abs(obs.q[n]) for n in obs.q if "knee" in n or "hip" in n) < 0.02
+        cup = b.object_poses()["cup"]
+        assert cup.translation == pytest.approx(TASK.default_layout()["cup"].translation, abs=2e-3)
+
+
+def test_hand_grasps_the_cup_and_lifts_it_without_dropping():
+    waypoints = cup_grasp_waypoints(TASK.default_layout())
+    with _sim() as b:
+        close_on_cup(b, waypoints)
+        z_grasped = b.object_poses()["cup"].translation[2]
+        move_arm(b, Side.RIGHT, waypoints[2], waypoints[3], 1.5)
+        hold(b, 1.0)
+        lifted = b.object_poses()["cup"].translation[2] - z_grasped
+        tactile = b.observe().tactile[Side.RIGHT]
+        assert lifted > 0.08  # the hand rose 10 cm
+        assert np.count_nonzero(tactile.normal_force_n > 0.5) >= 2
+        assert _warnings(b) == {}
+
+
+def test_distal_joints_follow_their_mimic_ratio():
+    with _sim() as b:
+        hold(b, 1.0, Command({}, None, {Side.LEFT: np.array([500, 300, 600, 600, 600, 600])}, None))
+        q = b.observe().q
+        assert q["left_index_distal_joint"] == pytest.approx(1.155 * q["left_index_proximal_joint"], abs=0.01)
+        assert q["left_thumb_distal_joint"] == pytest.approx(q["left_thumb_proximal_joint"], abs=0.01)
+        assert b.observe().hand_motors[Side.LEFT] == pytest.approx([500, 300, 600, 600, 600, 600], abs=10)
+
+
+def test_hand_motors_move_at_their_speed_limit():
+    with _sim() as b:
+        b.command(Command({}, None, {Side.LEFT: np.full(6, 1000)}, None))
+        hold(b, 0.2)
+        q = b.observe().q[motor_joint_names(Side.LEFT)[2]]
+        assert 0.2 < q < 0.6  # 2.27 rad/s for 0.2 s, not the full 1.41 rad
+
+
+def test_height_command_lowers_the_pelvis_and_bends_the_knees():
+    with _sim() as b:
+        hold(b, 3.0, Command({}, None, {}, BaseCommand(0.0, 0.0, 0.0, 0.70)))
+        obs = b.observe()
+        assert obs.base.height_m == pytest.approx(0.70, abs=0.01)
+        assert obs.q["left_knee_joint"] > 0.5
+        sole = b.data.body("left_ankle_roll_link").xpos[2]
+        assert sole == pytest.approx(0.036, abs=0.01)  # the ankle stays at its standing height
+
+
+def test_same_seed_and_commands_give_identical_observations():
+    def run(seed: int) -> tuple:
+        with _sim(seed=seed) as b:
+            hold(
+                b,
+                0.5,
+                Command(
+                    {Side.LEFT: np.array([-0.3, 0.2, 0, 0.3, 0, 0, 0])},
+                    None,
+                    {},
+                    BaseCommand(-0.3, 0.1, 0.2, 0.75),
+                ),
+            )
+            o = b.observe()
+            return o.base.T_world_pelvis.as_matrix().tobytes(), tuple(o.q.values()), tuple(o.dq.values())
+
+    assert run(3) == run(3)
+    assert run(3)[0] != run(4)[0]  # the base noise is seeded
+
+
+def _back_project(frame) -> tuple[np.ndarray, np.ndarray]:
+    """Robot-frame points (N, 3) of the pixels with depth, and their (row, column) indices."""
+    K = frame.intrinsics
+    v, u = np.mgrid[0 : K.height, 0 : K.width]
+    z = frame.depth_mm / 1000.0
+    points = np.stack([(u - K.cx) * z / K.fx, (v - K.cy) * z / K.fy, z], axis=-1)
+    valid = z > 0
+    return frame.T_robot_camera @ points[valid], np.argwhere(valid)
+
+
+def test_known_points_render_where_the_pinhole_model_projects_them():
+    intrinsics = Intrinsics(160, 120, 170.0, 150.0, 70.0, 65.0)  # off-centre, anisotropic
+    with _sim(intrinsics=intrinsics) as b:
+        frame = b.capture()
+    points, pixels = _back_project(frame)
+    on_table = np.abs(points[:, 2] - TABLE_TOP_Z) < 0.01
+    assert on_table.mean() > 0.3
+    assert np.median(np.abs(points[on_table, 2] - TABLE_TOP_Z)) < 1e-3  # depth, fx, fy, cy agree
+    rgb = frame.color_rgb[pixels[:, 0], pixels[:, 1]].astype(int)
+    tray_pixels = points[rgb[:, 2] > rgb[:, 0] + 60]  # the blue tray
+    offset = np.abs(tray_pixels[:, :2] - TASK.default_layout()["tray"].translation[:2])
+    inside = np.all(offset < np.array([0.13, 0.10]) + 0.01, axis=1)
+    assert len(tray_pixels) > 100 and inside.mean() > 0.95  # cx and fx: it lands on the tray's footprint
+    uv, _ = project(
+        TASK.default_layout()["tray"].translation, T_robot_camera=frame.T_robot_camera, intrinsics=intrinsics
+    )
+    row, col = np.rint(uv[0, ::-1]).astype(int)
+    assert frame.color_rgb[row, col, 2] > frame.color_rgb[row, col, 0] + 60  # the tray centre is blue
+
+
+def test_principal_point_shifts_the_image_by_whole_pixels():
+    images = []
+    for cx in (60.0, 80.0):
+        with _sim(intrinsics=Intrinsics(160, 120, 151.25, 151.25, cx, 59.5)) as b:
+            images.append(b.capture().depth_mm.astype(int))
+    assert np.median(np.abs(images[1][:, 20:] - images[0][:, :-20])) == 0
+
+
+def test_depth_reads_zero_outside_the_valid_range():
+    with _sim(depth_range_m=(0.1, 0.9)) as b:
+        depth = b.capture().depth_mm
+    assert depth.max() <= 900 and np.count_nonzero(depth == 0) > 0

@@ -24,7 +24,7 @@ ALLOWED: dict[str, set[str]] = {
     "tasks": {"geometry", "robots"},
     "synth": {"geometry", "robots", "recording", "perception", "tasks"},
     "compile": {"geometry", "robots", "kinematics", "schema", "verification", "recording", "perception", "tasks"},
-    "runtime": {"geometry", "robots", "kinematics", "schema", "verification", "perception", "tasks", "compile"},
+    "runtime": {"geometry", "robots", "kinematics", "schema", "verification", "recording", "perception", "tasks", "compile"},
     "backends": {"geometry", "robots", "kinematics", "schema", "perception", "tasks", "runtime", "recording"},
     "cli": {"*"},
 }

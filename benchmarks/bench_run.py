@@ -1,0 +1,49 @@
+"""Step-wise success over randomised layouts, Avg. Len., real-time factor and per-tick compute of `praxis run`.
+
+Usage: python benchmarks/bench_run.py SKILL.json --task hand_over [--trials 3] [--backend sim]
+       [--start-distance 3] [--approach straight] [--perception oracle]
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from praxis_cli import backends
+from praxis_cli.runtime.config import RunConfig
+from praxis_cli.runtime.result import average_length, format_table
+from praxis_cli.runtime.session import SessionOptions, run_skills, start_pose
+from praxis_cli.schema import load_skill
+from praxis_cli.tasks import get_task, random_layout
+
+
+def main() -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("skill")
+    p.add_argument("--task", required=True)
+    p.add_argument("--trials", type=int, default=3)
+    p.add_argument("--backend", default="sim")
+    p.add_argument("--start-distance", type=float, default=3.0)
+    p.add_argument("--approach", default="straight")
+    p.add_argument("--perception", default="oracle")
+    a = p.parse_args()
+    task, skill = get_task(a.task), load_skill(a.skill)
+    rng, layout, results = np.random.default_rng(0), None, []
+    for trial in range(a.trials):
+        layout = random_layout(task, rng, layout)
+        backend = backends.create_backend(a.backend, task, layout, seed=trial)
+        if hasattr(backend, "start"):
+            backend.start = start_pose(a.start_distance, a.approach, trial)
+        with backend:
+            results.append(run_skills(backend, task, [skill], RunConfig(navigate=a.start_distance > 0),
+                                      SessionOptions(perception=a.perception)))
+    print(format_table(results))
+    sim, wall = sum(r.sim_time_s for r in results), sum(r.wall_time_s for r in results)
+    print(f"Avg. Len. {average_length(results):.2f}; real-time factor {sim / wall:.2f}x")
+    med = np.median([r.compute_ms[0] for r in results]); p99 = np.max([r.compute_ms[1] for r in results])
+    print(f"runtime compute per 50 Hz tick (excl. physics/rendering): median {med:.3f} ms, p99 {p99:.3f} ms")
+
+
+if __name__ == "__main__":
+    main()

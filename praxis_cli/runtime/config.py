@@ -1,0 +1,59 @@
+"""The resolved configuration of one run (every stage's parameters; recorded in the run log)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+from praxis_cli.kinematics import IKOptions
+from praxis_cli.runtime.calibration import CalibrationConfig
+from praxis_cli.runtime.navigation import StoppingRegion, VelocityConfig
+from praxis_cli.runtime.safety import SafetyConfig
+from praxis_cli.runtime.tactile import TactileConfig
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Switches and parameters of a run.
+
+    Attributes:
+        navigate: Run stage 1 (off: the robot starts at its pre-manipulation pose).
+        calibrate: Run stage 2 (``--no-calibration`` turns it off).
+        tactile: Tactile grasp regulation (``--no-tactile`` turns it off).
+        mirror: Mirror every skill across the sagittal plane (``--mirror``).
+        max_retries: Recovery restarts per skill (paper: 3).
+        max_uncertain: Extra observations on an uncertain verdict before advancing.
+        max_nav_actions: Planner decisions before navigation gives up.
+        nav_settle_s: Standing time after each navigation action before the next decision [s].
+        speed: Demonstration speed factor (segment durations >= demo interval / speed).
+        rest_s: Minimum duration of the final move to the rest posture [s].
+        ik_accept_m: Accept a best-effort IK solution within this position error [m] (the verifier judges).
+        instruction: Language instruction handed to the planner.
+        calibration, tactile_config, safety, velocity, region, ik: Stage parameters.
+    """
+
+    navigate: bool = True
+    calibrate: bool = True
+    tactile: bool = True
+    mirror: bool = False
+    max_retries: int = 3
+    max_uncertain: int = 3
+    max_nav_actions: int = 40
+    nav_settle_s: float = 0.2
+    speed: float = 1.0
+    rest_s: float = 1.5
+    ik_accept_m: float = 0.025
+    instruction: str = "walk to the table and stop where the objects are within reach"
+    calibration: CalibrationConfig = field(default_factory=CalibrationConfig)
+    tactile_config: TactileConfig = field(default_factory=TactileConfig)
+    safety: SafetyConfig = field(default_factory=SafetyConfig)
+    velocity: VelocityConfig = field(default_factory=VelocityConfig)
+    region: StoppingRegion = field(default_factory=StoppingRegion)
+    ik: IKOptions = field(default_factory=lambda: IKOptions(position_tolerance_m=2e-3, rotation_tolerance_rad=2e-2,
+                                                            max_iterations=80, max_restarts=3))
+
+    def as_dict(self) -> dict[str, object]:
+        """Everything as a JSON-ready dict."""
+        return asdict(self)
+
+
+__all__ = ["RunConfig"]

@@ -1,0 +1,234 @@
+"""The orchestrator: one object owns the 50 Hz loop and runs navigation, calibration and manipulation.
+
+``Executor(backend, perception, planner, verifier, config).run(skills) -> RunResult``. Stages are small
+functions of the shared :class:`~praxis_cli.runtime.loop.ControlLoop`; their controllers live in their own
+modules (navigation, calibration, trajectory, tactile, verifier, safety).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+
+import numpy as np
+
+from praxis_cli.geometry import Side
+from praxis_cli.kinematics import ArmKinematics
+from praxis_cli.perception.objects.base import ObjectEstimate, ObjectPoseEstimator
+from praxis_cli.runtime.calibration import (
+    CalibrationPhase,
+    PostureCalibrator,
+    calibration_feature,
+    within_capture,
+)
+from praxis_cli.runtime.config import RunConfig
+from praxis_cli.runtime.interface import CONTROL_DT_S, Backend, BaseCommand
+from praxis_cli.runtime.log import NullRunLog, RunLog
+from praxis_cli.runtime.loop import ControlLoop, TimedBackend
+from praxis_cli.runtime.manipulation import SkillRunner
+from praxis_cli.runtime.navigation import NavigationView, NavKind, Planner, parse_action, velocity_plan
+from praxis_cli.runtime.regrounding import mirror_skill
+from praxis_cli.runtime.result import RunResult, StepResult
+from praxis_cli.runtime.safety import CommandLimiter
+from praxis_cli.runtime.schedule import build_schedule
+from praxis_cli.runtime.trajectory import JointLimits, plan_segment
+from praxis_cli.runtime.verifier import Verifier
+from praxis_cli.schema import Skill
+from praxis_cli.verification import rest_arm_posture
+
+
+def task_objects(skills: Sequence[Skill]) -> tuple[str, ...]:
+    """Names of the objects the skills perceive (calibration and navigation targets), in file order."""
+    names: list[str] = []
+    for skill in skills:
+        names += [o.name for o in skill.objects if o.name not in names]
+    return tuple(names)
+
+
+def demo_object_height(skill: Skill) -> float | None:
+    """z_ref: mean robot-frame height of the objects at their first appearance in the demonstration [m]."""
+    first: dict[str, float] = {}
+    for kf in sorted([*skill.arms.left, *skill.arms.right], key=lambda kf: kf.t_s):
+        for name, pose in kf.object_poses.items():
+            first.setdefault(name, pose.position_m[2])
+    return float(np.mean(list(first.values()))) if first else None
+
+
+class Executor:
+    """Runs skills on a backend (see the module docstring).
+
+    Args:
+        backend: A connected backend.
+        perception: Object-pose estimator for calibration and manipulation.
+        planner: Navigation planner.
+        verifier: Keyframe verifier.
+        config: Run configuration.
+        log: Run log (None: nothing recorded).
+        navigation_perception: Estimator the planner sees targets through (None: ``perception``).
+    """
+
+    def __init__(self, backend: Backend, perception: ObjectPoseEstimator, planner: Planner, verifier: Verifier,
+                 config: RunConfig = RunConfig(), log: RunLog | None = None,
+                 navigation_perception: ObjectPoseEstimator | None = None) -> None:
+        self.timed = TimedBackend(backend)
+        self.config, self.planner, self.verifier = config, planner, verifier
+        self.log = log or NullRunLog()
+        self.loop = ControlLoop(self.timed, perception, CommandLimiter(config.safety), self.log)
+        self.navigation_perception = navigation_perception or perception
+        self.kin = ArmKinematics()
+        self.events: list[tuple[float, str, str]] = []
+        self.retries = 0
+        self._last_camera_s = -math.inf
+
+    def _event(self, stage: str, text: str, data: dict | None = None) -> None:
+        t = self.loop.t_s
+        self.events.append((t, stage, text))
+        self.log.event(t, stage, text, data)
+
+    def run(self, skills: Sequence[Skill]) -> RunResult:
+        """Navigation, calibration, then every skill's steps, then the rest posture."""
+        wall0 = time.perf_counter()
+        skills = [mirror_skill(s) for s in skills] if self.config.mirror else list(skills)
+        self.log.config(self.config.as_dict())
+        obs0 = self.loop.start()
+        objects = task_objects(skills)
+        rows: list[StepResult] = []
+        aborted = ""
+        rows.append(self._navigate(objects))
+        if rows[-1].success:
+            rows.append(self._calibrate(objects, skills))
+        else:
+            rows.append(StepResult("calibration", 2, False, reached=False))
+        for skill in skills:
+            if not all(r.success for r in rows) or aborted:
+                rows += [StepResult(s.name, 3, False, reached=False) for s in skill.steps]
+                continue
+            skill_rows, aborted = self._manipulate(skill)
+            rows += skill_rows
+        self._rest()
+        return RunResult(
+            task=skills[0].task if skills else "", steps=tuple(rows), retries=self.retries,
+            sim_time_s=self.loop.t_s - obs0.t_s, wall_time_s=time.perf_counter() - wall0,
+            compute_ms=self.loop.compute_ms(), aborted=aborted, events=tuple(self.events),
+        )
+
+    # --- stage 1 -------------------------------------------------------------------------------------
+    def _positions(self, estimate: ObjectEstimate, objects: Sequence[str]) -> dict[str, np.ndarray]:
+        return {n: np.asarray(estimate.poses[n].translation) for n in objects if n in estimate.poses}
+
+    def _navigate(self, objects: Sequence[str]) -> StepResult:
+        t0 = self.loop.t_s
+        if not self.config.navigate:
+            return StepResult("navigation", 1, True, duration_s=0.0, detail="skipped (started at the region)")
+        self.planner.reset(self.config.instruction)
+        settle = int(round(self.config.nav_settle_s / CONTROL_DT_S))
+        for n in range(self.config.max_nav_actions):
+            estimate = self._nav_estimate()
+            seen = self._positions(estimate, objects)
+            target = np.mean(list(seen.values()), axis=0) if seen else None
+            text = self.planner.next_action(NavigationView(self.loop.t_s, target, self.loop.obs.base.T_world_pelvis))
+            action = parse_action(text)
+            self._event("navigation", text, {"kind": action.kind.value, "amount": action.amount})
+            if action.kind is NavKind.STOP:
+                break
+            plan = velocity_plan(action, self.config.velocity)
+            command = BaseCommand(plan.vx, plan.vy, plan.yaw_rate, self.loop.state.height_m)
+            for _ in range(int(round(plan.duration_s / CONTROL_DT_S))):
+                self.loop.step(base=command)
+            self.loop.hold(settle)
+        else:
+            return StepResult("navigation", 1, False, duration_s=self.loop.t_s - t0,
+                              detail=f"no stop after {self.config.max_nav_actions} actions")
+        positions = self._positions(self.loop.fresh_estimate(), objects)
+        ok = within_capture(positions, self.config.calibration)
+        detail = f"stopped after {n} actions; objects {'inside' if ok else 'outside'} the capture region"
+        return StepResult("navigation", 1, ok, duration_s=self.loop.t_s - t0, detail=detail)
+
+    def _nav_estimate(self) -> ObjectEstimate:
+        if self.navigation_perception is self.loop.perception:
+            return self.loop.fresh_estimate()
+        self.loop.hold(1)
+        return self.navigation_perception.estimate(self.loop.t_s)
+
+    # --- stage 2 -------------------------------------------------------------------------------------
+    def _calibrate(self, objects: Sequence[str], skills: Sequence[Skill]) -> StepResult:
+        t0 = self.loop.t_s
+        if not self.config.calibrate:
+            return StepResult("calibration", 2, True, detail="skipped (--no-calibration)")
+        z_ref = demo_object_height(skills[0]) if skills else None
+        from dataclasses import replace
+
+        cfg = replace(self.config.calibration, z_ref_m=z_ref) if self.config.calibration.z_ref_m is None else self.config.calibration
+        calibrator = PostureCalibrator(cfg, self.loop.obs.base.height_m)
+        period = max(1, int(round(1.0 / (cfg.rate_hz * CONTROL_DT_S))))
+        command = BaseCommand(0.0, 0.0, 0.0, self.loop.state.height_m)
+        phase = calibrator.phase
+        for tick in range(int(round(cfg.timeout_s / CONTROL_DT_S))):
+            if tick % period == 0:
+                estimate = self.loop.state.estimate
+                ages = [estimate.age(n, self.loop.t_s) for n in objects]
+                if max(ages, default=math.inf) > self.config.safety.stale_perception_s:
+                    self.loop.step(base=BaseCommand(0.0, 0.0, 0.0, self.loop.state.height_m))
+                    return StepResult("calibration", 2, False, duration_s=self.loop.t_s - t0,
+                                      detail="stopped: stale perception")
+                out = calibrator.update(calibration_feature(self._positions(estimate, objects)), period * CONTROL_DT_S)
+                command = BaseCommand(out.vx, out.vy, 0.0, out.height_m)
+                if out.phase is not phase:
+                    phase = out.phase
+                    self._event("calibration", f"phase {phase.value}", {"error_m": list(out.error)})
+                if phase is CalibrationPhase.READY:
+                    self.loop.hold(int(round(0.3 / CONTROL_DT_S)))
+                    return StepResult("calibration", 2, True, duration_s=self.loop.t_s - t0,
+                                      detail=f"ready, error x {out.error[0]:+.3f} y {out.error[1]:+.3f} m")
+            self.loop.step(base=command)
+        return StepResult("calibration", 2, False, duration_s=self.loop.t_s - t0, detail=f"timeout {cfg.timeout_s} s")
+
+    # --- stage 3 -------------------------------------------------------------------------------------
+    def _manipulate(self, skill: Skill) -> tuple[list[StepResult], str]:
+        schedule = build_schedule(skill)
+        runner = SkillRunner(self.loop, self.verifier, self.config, self.kin)
+        height = self.loop.state.height_m
+        t0 = self.loop.t_s
+        outcome = runner.run(schedule, height)
+        while outcome.failed_knot is not None and not outcome.abort and self.retries < self.config.max_retries:
+            self.retries += 1
+            self._event("manipulation", f"retry {self.retries}: {outcome.reason}")
+            self.loop.perception.reset()
+            self.loop.fresh_estimate()
+            outcome = runner.run(schedule, height)
+        self.tactile_engaged = len(runner.tactile_log)
+        steps = schedule.steps()
+        failed_step = schedule.knots[outcome.failed_knot].step if outcome.failed_knot is not None else None
+        rows, reached = [], True
+        duration = self.loop.t_s - t0
+        for step in [s.name for s in skill.steps]:
+            if step == failed_step:
+                rows.append(StepResult(step, 3, False, True, duration, outcome.reason))
+                reached = False
+            elif step not in steps:
+                rows.append(StepResult(step, 3, False, reached, 0.0, "no keyframes"))
+            else:
+                rows.append(StepResult(step, 3, reached, reached, duration if reached else 0.0))
+        return rows, outcome.reason if outcome.abort else ""
+
+    def _rest(self) -> None:
+        """Return to the rest posture with open hands, within the limits."""
+        st = self.loop.state
+        rest = {s: rest_arm_posture(self.kin, str(s)) for s in Side}
+        start = np.concatenate([st.arm[Side.LEFT], st.arm[Side.RIGHT]])
+        end = np.concatenate([rest[Side.LEFT], rest[Side.RIGHT]])
+        sc = self.config.safety
+        limits = JointLimits(np.full(14, 0.5 * sc.arm_velocity_radps), np.full(14, 0.5 * sc.arm_acceleration_radps2))
+        segment = plan_segment(start, end, limits, self.config.rest_s)
+        hands0 = {s: st.hands.get(s, np.zeros(6)).copy() for s in Side}
+        ticks = int(np.ceil(segment.duration_s / CONTROL_DT_S))
+        self._event("rest", "returning to the rest posture")
+        for n in range(1, ticks + 1):
+            v = segment.at(n * CONTROL_DT_S)
+            s = min(1.0, n / ticks)
+            hands = {side: (1.0 - s) * hands0[side] for side in Side}
+            self.loop.step({Side.LEFT: v[:7], Side.RIGHT: v[7:]}, hands)
+
+
+__all__ = ["Executor", "demo_object_height", "task_objects"]

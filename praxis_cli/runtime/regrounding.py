@@ -1,0 +1,151 @@
+"""Re-grounding keyframes on perceived object poses (T̂_a = T̂_o ΔT) and mirroring a skill across the sagittal plane.
+
+A keyframe stores the EE pose relative to its reference object, ``ΔT = T_robot_object^-1 T_robot_ee``, at the
+demonstration. While the hand carries that object, its demonstrated pose moves with the hand, so re-grounding
+on the object's live pose would freeze the hand. Each keyframe is therefore anchored on the object's last
+*resting* demonstrated pose (the keyframe where the carry began; the keyframe itself when the object is at
+rest), and the live estimate of the object at that resting moment: ``T̂_a = T̂_o,anchor (T_o,anchor^-1 T_a)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from praxis_cli.geometry import SE3, Side, mirror_sagittal
+from praxis_cli.schema import Keyframe, Pose, Skill
+
+MOVED_M = 0.01
+"""An object displaced by more than this between consecutive keyframes is being carried [m]."""
+MOVED_RAD = np.deg2rad(5.0)
+"""... or turned by more than this [rad]."""
+
+ARM_MIRROR_SIGNS = np.array([1.0, -1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+"""Mirroring an arm configuration onto the other arm: pitch joints keep their sign, roll and yaw flip."""
+
+
+def reground(T_robot_object_hat: SE3, T_object_ee: SE3) -> SE3:
+    """The adapted EE pose ``T̂_robot_ee = T̂_robot_object ΔT`` (the paper's T̂_a = T̂_o ΔT)."""
+    return T_robot_object_hat @ T_object_ee
+
+
+def relative_pose(T_robot_object: SE3, T_robot_ee: SE3) -> SE3:
+    """The demonstrated ``ΔT = T_robot_object^-1 T_robot_ee``."""
+    return T_robot_object.inverse() @ T_robot_ee
+
+
+@dataclass(frozen=True)
+class Anchor:
+    """How one keyframe is re-grounded.
+
+    Attributes:
+        object: The reference object, or None (the keyframe is used as demonstrated, robot frame).
+        anchor_index: Index (in the arm's keyframe list) of the keyframe whose object pose anchors it.
+        T_object_ee: EE pose relative to the anchoring object pose (ΔT) [robot-frame units].
+        carried: Whether the object moves with the hand at this keyframe in the demonstration.
+        held: Whether this arm holds it (the object-to-EE relation stayed fixed while it moved).
+    """
+
+    object: str | None
+    anchor_index: int
+    T_object_ee: SE3 | None
+    carried: bool
+    held: bool = False
+
+
+def _object_pose(kf: Keyframe, name: str) -> SE3 | None:
+    pose = kf.object_poses.get(name)
+    if pose is not None:
+        return pose.to_se3()
+    if kf.reference_object == name and kf.T_object_ee is not None:
+        return kf.T_robot_ee.to_se3() @ kf.T_object_ee.to_se3().inverse()
+    return None
+
+
+def _moved(a: SE3, b: SE3) -> bool:
+    shift, turn = a.distance_to(b)
+    return shift > MOVED_M or turn > MOVED_RAD
+
+
+def anchors(keyframes: list[Keyframe]) -> list[Anchor]:
+    """The re-grounding anchor of every keyframe of one arm (see the module docstring)."""
+    out: list[Anchor] = []
+    for k, kf in enumerate(keyframes):
+        name = kf.reference_object
+        if name is None or kf.T_object_ee is None:
+            out.append(Anchor(None, k, None, False))
+            continue
+        j = k
+        while j > 0:
+            here, before = _object_pose(keyframes[j], name), _object_pose(keyframes[j - 1], name)
+            if here is None or before is None or not _moved(here, before):
+                break
+            j -= 1
+        T_anchor = _object_pose(keyframes[j], name)
+        delta = relative_pose(T_anchor, kf.T_robot_ee.to_se3()) if T_anchor is not None else kf.T_object_ee.to_se3()
+        out.append(Anchor(name, j, delta, carried=j != k or _carried_next(keyframes, k, name),
+                          held=j != k and _relation_fixed(keyframes, k, name)))
+    return out
+
+
+def _relation_fixed(keyframes: list[Keyframe], k: int, name: str) -> bool:
+    """Whether the object kept its pose relative to this arm's EE from keyframe k-1 to k."""
+    a, b = _object_pose(keyframes[k - 1], name), _object_pose(keyframes[k], name)
+    if a is None or b is None:
+        return False
+    rel_a = keyframes[k - 1].T_robot_ee.to_se3().inverse() @ a
+    rel_b = keyframes[k].T_robot_ee.to_se3().inverse() @ b
+    return not _moved(rel_a, rel_b)
+
+
+def _carried_next(keyframes: list[Keyframe], k: int, name: str) -> bool:
+    """Whether the object moves between keyframe k and k+1 (the hand is holding it from k on)."""
+    if k + 1 >= len(keyframes):
+        return False
+    a, b = _object_pose(keyframes[k], name), _object_pose(keyframes[k + 1], name)
+    return a is not None and b is not None and _moved(a, b)
+
+
+def _mirror_pose(pose: Pose) -> Pose:
+    return Pose.from_se3(mirror_sagittal(pose.to_se3()))
+
+
+def _mirror_keyframe(kf: Keyframe, side_to: Side) -> Keyframe:
+    """A keyframe reflected across the sagittal plane for the other arm (object frames reflected too)."""
+    ik = kf.ik
+    if ik is not None:
+        names = [n.replace(f"{side_to.other.value}_", f"{side_to.value}_", 1) for n in ik.joint_names]
+        q = np.asarray(ik.positions_rad)
+        signs = ARM_MIRROR_SIGNS if len(q) == 7 else np.concatenate([[-1.0, -1.0, 1.0], ARM_MIRROR_SIGNS])
+        ik = ik.model_copy(update={"joint_names": names, "positions_rad": [float(v) for v in signs * q]})
+    return kf.model_copy(
+        update={
+            "T_robot_ee": _mirror_pose(kf.T_robot_ee),
+            "T_object_ee": None if kf.T_object_ee is None else _mirror_pose(kf.T_object_ee),
+            "object_poses": {n: _mirror_pose(p) for n, p in kf.object_poses.items()},
+            "ik": ik,
+            "verification": None,
+        }
+    )
+
+
+_ARM_SWAP = {"L": "R", "R": "L", "both": "both"}
+
+
+def mirror_skill(skill: Skill) -> Skill:
+    """The skill reflected across the sagittal plane with the active hands swapped (paper, "Scene Variations").
+
+    Poses are reflected with ``mirror_sagittal`` (a left-hand EE frame becomes a valid right-hand one); the
+    object frames in ``T_object_ee`` are the reflected object frames, which is what perception of the
+    mirrored layout's objects must report. Hand angles and motor commands carry over unchanged.
+    Mirroring twice gives back the original skill.
+    """
+    left = [_mirror_keyframe(kf, Side.LEFT) for kf in skill.arms.right]
+    right = [_mirror_keyframe(kf, Side.RIGHT) for kf in skill.arms.left]
+    steps = [s.model_copy(update={"arm": _ARM_SWAP[s.arm]}) for s in skill.steps]
+    arms = skill.arms.model_copy(update={"left": left, "right": right})
+    return skill.model_copy(update={"arms": arms, "steps": steps})
+
+
+__all__ = ["ARM_MIRROR_SIGNS", "Anchor", "anchors", "mirror_skill", "reground", "relative_pose"]

@@ -1,0 +1,112 @@
+"""A skill as one time-ordered schedule of knots that both arms reach together.
+
+The knots are the union of the two arms' keyframe times. At a knot where an arm has no keyframe its joint
+target is interpolated (by time) between its neighbouring keyframes' targets; before its first keyframe it
+holds its starting posture, after its last one its last target. Hand motor commands are interpolated the
+same way. Each knot belongs to the task step of its keyframe(s).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from praxis_cli.geometry import Side
+from praxis_cli.runtime.regrounding import Anchor, anchors
+from praxis_cli.schema import Keyframe, Skill
+
+_SAME_TIME_S = 1e-6
+CLOSED_SUM = 1500
+"""A hand whose six motor commands sum to at least this is closed (holding) [units]."""
+OPENING_UNITS = 200
+"""A drop of the motor sum larger than this between knots is an opening (release) [units]."""
+
+
+@dataclass(frozen=True)
+class Knot:
+    """One synchronised target of the schedule.
+
+    Attributes:
+        t_s: Demonstration time [s].
+        step: Task step name.
+        keyframes: Side -> index into that arm's keyframe list, for arms with a keyframe here.
+    """
+
+    t_s: float
+    step: str
+    keyframes: dict[Side, int]
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """The knots of a skill and, per arm, its keyframes and their re-grounding anchors."""
+
+    knots: tuple[Knot, ...]
+    keyframes: dict[Side, list[Keyframe]]
+    anchors: dict[Side, list[Anchor]]
+
+    @property
+    def sides(self) -> tuple[Side, ...]:
+        """Arms with at least one keyframe."""
+        return tuple(s for s in Side if self.keyframes[s])
+
+    def steps(self) -> list[str]:
+        """Step names in schedule order (each once)."""
+        out: list[str] = []
+        for k in self.knots:
+            if k.step not in out:
+                out.append(k.step)
+        return out
+
+    def motors(self, side: Side, k: int) -> np.ndarray:
+        """(6,) feed-forward motor command of ``side`` at knot ``k`` (interpolated in time)."""
+        kfs = self.keyframes[side]
+        if not kfs:
+            return np.zeros(6)
+        times = np.array([kf.t_s for kf in kfs])
+        values = np.array([kf.motor_commands for kf in kfs], dtype=float)
+        t = self.knots[k].t_s
+        return np.array([np.interp(t, times, values[:, j]) for j in range(6)])
+
+    def hand_closed_after(self, side: Side, k: int) -> bool:
+        """Whether the demonstrated closure is complete at knot ``k`` and the next segment does not open."""
+        now = float(self.motors(side, k).sum())
+        nxt = float(self.motors(side, k + 1).sum()) if k + 1 < len(self.knots) else now
+        return now >= CLOSED_SUM and nxt >= now - OPENING_UNITS
+
+
+def build_schedule(skill: Skill) -> Schedule:
+    """The schedule of a skill (see the module docstring)."""
+    keyframes = {Side.LEFT: list(skill.arms.left), Side.RIGHT: list(skill.arms.right)}
+    entries = sorted((kf.t_s, side, i) for side in Side for i, kf in enumerate(keyframes[side]))
+    knots: list[Knot] = []
+    for t, side, i in entries:
+        if knots and t - knots[-1].t_s <= _SAME_TIME_S and side not in knots[-1].keyframes:
+            knots[-1].keyframes[side] = i
+            continue
+        knots.append(Knot(t, keyframes[side][i].step, {side: i}))
+    return Schedule(tuple(knots), keyframes, {s: anchors(keyframes[s]) for s in Side})
+
+
+def interpolate_targets(schedule: Schedule, side: Side, solved: dict[int, np.ndarray], start: np.ndarray, k: int) -> np.ndarray:
+    """Joint target (7,) of ``side`` at knot ``k`` from the solved targets of its keyframes (index -> q).
+
+    Keyframes not yet solved are ignored; before the first solved one the arm holds ``start``.
+    """
+    t = schedule.knots[k].t_s
+    kfs = schedule.keyframes[side]
+    known = sorted((kfs[i].t_s, q) for i, q in solved.items())
+    if not known:
+        return np.asarray(start, float)
+    if t <= known[0][0]:
+        first_t = kfs[0].t_s
+        return np.asarray(start if t < first_t else known[0][1], float)
+    for (t0, q0), (t1, q1) in zip(known, known[1:]):
+        if t0 <= t <= t1:
+            s = 0.0 if t1 - t0 <= _SAME_TIME_S else (t - t0) / (t1 - t0)
+            return (1.0 - s) * q0 + s * q1
+    return np.asarray(known[-1][1], float)
+
+
+__all__ = ["CLOSED_SUM", "Knot", "OPENING_UNITS", "Schedule", "build_schedule", "interpolate_targets"]

@@ -1,0 +1,186 @@
+"""Tactile grasp regulation, as the paper's "Tactile Grasp Regulation".
+
+Per finger i: contact c_i = [f_n,i > tau_n]; the grasp is stable once sum c_i >= M. Then the contact stiffness
+kappa = mean(Δf_n,i / Δx_n,i) over contacting fingers, the grasp force f* = clip(alpha kappa + beta, f_min,
+f_max), and per finger f*_n,i = max(f*, ||f_t,i|| / (mu_i - delta)) (no slip under Coulomb friction). The
+regulator acts on the hand motor commands after the demonstrated feed-forward closure: an integral law moves
+each contacting finger's motor by k_f (f*_n,i - f_n,i), within a band around the feed-forward command.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from praxis_cli.runtime.interface import TactileReading
+
+FINGER_MOTOR = (0, 2, 3, 4, 5)
+"""Motor index (SDK order) that closes each finger (thumb, index, middle, ring, pinky); motor 1 is the thumb's
+metacarpal (ThumbAux), which the regulator leaves at its feed-forward value."""
+
+
+@dataclass(frozen=True)
+class TactileConfig:
+    """Parameters of the grasp regulator (all recorded in the run log).
+
+    Attributes:
+        tau_n: Contact threshold on the normal force [N].
+        min_contacts: M, the number of contacts for a stable grasp.
+        alpha: Gain on the stiffness [N per N/m].
+        beta: Offset [N].
+        f_min: Lower bound of the grasp force [N].
+        f_max: Upper bound of the grasp force [N].
+        mu: (5,) friction coefficient per finger.
+        delta: Friction safety margin (0 < delta < mu).
+        gain_units_per_n_s: Integral gain from force error to motor command [units / (N s)].
+        band_units: Largest deviation from the feed-forward motor command [units].
+        min_indentation_change_m: Smallest Δx used in a stiffness sample [m].
+    """
+
+    tau_n: float = 0.3
+    min_contacts: int = 2
+    alpha: float = 2e-3
+    beta: float = 1.0
+    f_min: float = 1.0
+    f_max: float = 8.0
+    mu: tuple[float, ...] = (0.8, 0.8, 0.8, 0.8, 0.8)
+    delta: float = 0.2
+    gain_units_per_n_s: float = 60.0
+    band_units: float = 250.0
+    min_indentation_change_m: float = 1e-5
+
+    def as_dict(self) -> dict[str, object]:
+        """The parameters as a JSON-ready dict."""
+        return asdict(self)
+
+
+def contacts(normal_force_n: np.ndarray, tau_n: float) -> np.ndarray:
+    """c_i = [f_n,i > tau_n], (5,) bool."""
+    return np.asarray(normal_force_n, float) > tau_n
+
+
+def stable(c: np.ndarray, min_contacts: int) -> bool:
+    """The stability criterion sum c_i >= M."""
+    return int(np.sum(c)) >= min_contacts
+
+
+def stiffness(df_n: np.ndarray, dx_n: np.ndarray, c: np.ndarray, min_dx: float = 1e-5) -> float | None:
+    """kappa = mean(Δf_n,i / Δx_n,i) over contacting fingers with a usable Δx [N/m]; None if none has one."""
+    df, dx = np.asarray(df_n, float), np.asarray(dx_n, float)
+    usable = c & (np.abs(dx) >= min_dx)
+    if not usable.any():
+        return None
+    return float(np.mean(df[usable] / dx[usable]))
+
+
+def grasp_force(kappa: float, config: TactileConfig) -> float:
+    """f* = clip(alpha kappa + beta, f_min, f_max) [N]."""
+    return float(np.clip(config.alpha * kappa + config.beta, config.f_min, config.f_max))
+
+
+def finger_targets(f_star: float, tangential_force_n: np.ndarray, config: TactileConfig) -> np.ndarray:
+    """f*_n,i = max(f*, ||f_t,i|| / (mu_i - delta)) (5,) [N]."""
+    ft = np.linalg.norm(np.asarray(tangential_force_n, float).reshape(5, 2), axis=1)
+    return np.maximum(f_star, ft / (np.asarray(config.mu) - config.delta))
+
+
+@dataclass
+class RegulatorState:
+    """What the regulator remembers between ticks (one hand)."""
+
+    offset_units: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    previous: TactileReading | None = None
+    kappa: float | None = None
+    engaged: bool = False
+
+
+@dataclass(frozen=True)
+class TactileOutput:
+    """One regulator step.
+
+    Attributes:
+        motors: (6,) regulated motor command (int, 0..1000).
+        engaged: Whether the stability criterion held and the regulator acted.
+        contacts: (5,) contact indicators.
+        f_star: Grasp force [N] (0 when not engaged).
+        targets_n: (5,) per-finger target normal forces [N] (0 when not engaged).
+        kappa: Stiffness estimate [N/m] or None.
+    """
+
+    motors: np.ndarray
+    engaged: bool
+    contacts: np.ndarray
+    f_star: float
+    targets_n: np.ndarray
+    kappa: float | None
+
+
+class TactileRegulator:
+    """The paper's tactile grasp regulation for one hand (state kept in :class:`RegulatorState`)."""
+
+    def __init__(self, config: TactileConfig = TactileConfig()) -> None:
+        self.config = config
+        self.state = RegulatorState()
+
+    def reset(self) -> None:
+        """Forget the grasp (on release or restart)."""
+        self.state = RegulatorState()
+
+    def step(self, feedforward: np.ndarray, reading: TactileReading, closed: bool, dt: float) -> TactileOutput:
+        """Regulate one tick.
+
+        Args:
+            feedforward: (6,) the demonstrated motor command at this tick.
+            reading: The hand's tactile reading.
+            closed: True once the demonstrated feed-forward closure has completed (the grasp keyframe reached
+                and the command not opening); False resets the regulator.
+            dt: Tick duration [s].
+        """
+        c_cfg, st = self.config, self.state
+        ff = np.asarray(feedforward, float)
+        c = contacts(reading.normal_force_n, c_cfg.tau_n)
+        if not closed:
+            self.reset()
+            self.state.previous = reading
+            return TactileOutput(_motors(ff), False, c, 0.0, np.zeros(5), None)
+        self._update_stiffness(reading, c)
+        st.previous = reading
+        if not stable(c, c_cfg.min_contacts):
+            return TactileOutput(_motors(ff + st.offset_units), False, c, 0.0, np.zeros(5), st.kappa)
+        st.engaged = True
+        f_star = grasp_force(st.kappa if st.kappa is not None else 0.0, c_cfg)
+        targets = finger_targets(f_star, reading.tangential_force_n, c_cfg)
+        error = np.where(c, targets - reading.normal_force_n, 0.0)
+        for finger, motor in enumerate(FINGER_MOTOR):
+            st.offset_units[motor] += c_cfg.gain_units_per_n_s * error[finger] * dt
+        st.offset_units = np.clip(st.offset_units, -c_cfg.band_units, c_cfg.band_units)
+        return TactileOutput(_motors(ff + st.offset_units), True, c, f_star, targets, st.kappa)
+
+    def _update_stiffness(self, reading: TactileReading, c: np.ndarray) -> None:
+        prev = self.state.previous
+        if prev is None:
+            return
+        df = reading.normal_force_n - prev.normal_force_n
+        dx = reading.indentation_m - prev.indentation_m
+        kappa = stiffness(df, dx, c, self.config.min_indentation_change_m)
+        if kappa is not None and kappa > 0.0:
+            self.state.kappa = kappa
+
+
+def _motors(values: np.ndarray) -> np.ndarray:
+    return np.clip(np.rint(values), 0, 1000).astype(int)
+
+
+__all__ = [
+    "FINGER_MOTOR",
+    "RegulatorState",
+    "TactileConfig",
+    "TactileOutput",
+    "TactileRegulator",
+    "contacts",
+    "finger_targets",
+    "grasp_force",
+    "stable",
+    "stiffness",
+]

@@ -1,0 +1,14 @@
+from praxis_cli.cli.app import main
+from praxis_cli.schema import save_skill
+from tests.runtime.fakes import task_skill
+
+
+def test_exit_codes(tmp_path, capsys):
+    path = tmp_path / "ho.json"
+    save_skill(task_skill("hand_over"), path)
+    assert main(["run", str(tmp_path / "missing.json"), "--backend", "fake"]) == 3
+    assert main(["run", str(path), "--backend", "nope"]) == 3
+    assert main(["run", str(path), "--backend", "fake", "--approach", "sideways"]) == 3
+    code = main(["run", str(path), "--backend", "fake", "--start-distance", "0", "--json"])
+    assert code in (0, 6)
+    assert '"steps"' in capsys.readouterr().out

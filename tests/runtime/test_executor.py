@@ -1,0 +1,90 @@
+"""Executor against the fake backend: retries, switches, verifier decisions, CLI exit codes."""
+
+import numpy as np
+import pytest
+
+from praxis_cli.geometry import SE3, Side
+from praxis_cli.perception.objects.oracle import OracleConfig, OracleEstimator
+from praxis_cli.runtime.config import RunConfig
+from praxis_cli.runtime.executor import Executor
+from praxis_cli.runtime.interface import StartPose
+from praxis_cli.runtime.navigation import TargetSeekingPlanner
+from praxis_cli.runtime.verifier import (AlwaysSucceeds, Decision, Expectation, GeometricVerifier, Verdict,
+                                         VerifierQuery)
+from praxis_cli.tasks import get_task
+from tests.runtime.fakes import GraspingFake, task_skill
+
+EXACT = OracleConfig(position_noise_m=0.0, rotation_noise_rad=0.0)
+
+
+class ScriptedVerifier:
+    """Fails the n-th call(s), succeeds otherwise; records the calls."""
+
+    def __init__(self, fail_calls=()):
+        self.fail_calls, self.calls = set(fail_calls), []
+
+    def verify(self, query):
+        self.calls.append(query.keyframe)
+        return Decision(Verdict.FAILURE if len(self.calls) in self.fail_calls else Verdict.SUCCESS, "scripted")
+
+
+def _run(verifier, config, start=StartPose(), tactile=True):
+    task = get_task("hand_over")
+    backend = GraspingFake(task.default_layout().poses, start, tactile=tactile)
+    backend.connect()
+    perception = OracleEstimator(backend.object_poses, EXACT)
+    result = Executor(backend, perception, TargetSeekingPlanner(), verifier, config).run([task_skill("hand_over")])
+    return result, backend
+
+
+@pytest.fixture(scope="module")
+def skill():
+    return task_skill("hand_over")
+
+
+def test_failure_restarts_from_the_first_keyframe():
+    verifier = ScriptedVerifier(fail_calls={2})
+    result, _ = _run(verifier, RunConfig(navigate=False, calibrate=False))
+    assert result.retries >= 1
+    assert verifier.calls[:3] == [0, 1, 0]
+
+
+def test_at_most_three_retries():
+    verifier = ScriptedVerifier(fail_calls=set(range(1, 1000)))
+    result, _ = _run(verifier, RunConfig(navigate=False, calibrate=False))
+    assert result.retries == 3 and verifier.calls == [0, 0, 0, 0] and not result.success
+
+
+def test_navigation_from_3m_then_calibration():
+    result, _ = _run(AlwaysSucceeds(), RunConfig(), start=StartPose(3.0, 0.0, 0.0))
+    assert result.steps[0].success and result.steps[1].success
+    assert sum(1 for e in result.events if e[1] == "navigation") >= 4
+
+
+def test_no_calibration_changes_behaviour():
+    on, _ = _run(AlwaysSucceeds(), RunConfig(navigate=False))
+    off, _ = _run(AlwaysSucceeds(), RunConfig(navigate=False, calibrate=False))
+    assert any(e[1] == "calibration" for e in on.events)
+    assert not any(e[1] == "calibration" for e in off.events) and "skipped" in off.steps[1].detail
+
+
+def test_no_tactile_changes_hand_commands():
+    def hands(tactile):
+        backend_motors = []
+        result, backend = _run(AlwaysSucceeds(), RunConfig(navigate=False, calibrate=False, tactile=tactile))
+        return np.array([backend._q[n] for n in sorted(backend._q) if "right_index" in n])
+    assert not np.allclose(hands(True), hands(False))
+
+
+def test_geometric_verifier_decisions():
+    v = GeometricVerifier()
+    T_ee = SE3.from_translation((0.4, 0.0, 0.0))
+    rel = SE3.from_translation((0.05, 0.0, 0.0))
+    def query(obj_xyz, carried=True, age=0.0):
+        e = Expectation(Side.RIGHT, "cup", carried, rel, SE3.from_translation((0.45, 0.0, 0.0)))
+        return VerifierQuery(0.0, "pick", 0, (e,), {Side.RIGHT: T_ee}, {"cup": SE3.from_translation(obj_xyz)}, {"cup": age})
+    assert v.verify(query((0.46, 0.0, 0.0))).verdict is Verdict.SUCCESS
+    assert v.verify(query((0.52, 0.0, 0.0))).verdict is Verdict.UNCERTAIN
+    assert v.verify(query((0.65, 0.0, 0.0))).verdict is Verdict.FAILURE
+    assert v.verify(query((0.46, 0.0, 0.0), age=5.0)).verdict is Verdict.UNCERTAIN
+    assert v.verify(query((0.6, 0.0, 0.0), carried=False)).verdict is Verdict.FAILURE

@@ -1,0 +1,34 @@
+import numpy as np
+import pytest
+
+from praxis_cli.runtime.interface import TactileReading
+from praxis_cli.runtime.tactile import (TactileConfig, TactileRegulator, contacts, finger_targets, grasp_force,
+                                        stable, stiffness)
+
+
+def test_formulas():
+    cfg = TactileConfig(tau_n=0.5, min_contacts=3, alpha=0.01, beta=1.0, f_min=1.5, f_max=5.0, mu=(0.8,) * 5, delta=0.2)
+    c = contacts(np.array([0.6, 0.4, 1.0, 2.0, 0.0]), cfg.tau_n)
+    assert c.tolist() == [True, False, True, True, False] and stable(c, 3) and not stable(c, 4)
+    assert stiffness(np.array([1.0, 9, 2.0, 3.0, 9]), np.array([1e-3, 1e-3, 1e-3, 1e-3, 1e-3]), c) == pytest.approx(2000.0)
+    assert grasp_force(100.0, cfg) == 2.0 and grasp_force(1e6, cfg) == 5.0 and grasp_force(0.0, cfg) == 1.5
+    targets = finger_targets(2.0, np.array([[0.0, 0.0], [3.0, 0.0], [0.0, 0.6], [0, 0], [0, 0]]), cfg)
+    assert targets == pytest.approx([2.0, 5.0, 2.0, 2.0, 2.0])
+
+
+def test_regulator_squeezes_until_target_and_resets_on_open():
+    reg = TactileRegulator(TactileConfig(min_contacts=2))
+    ff = np.full(6, 700.0)
+    weak = TactileReading(np.full(5, 0.5), np.zeros((5, 2)), np.full(5, 1e-4))
+    out = None
+    for _ in range(20):
+        out = reg.step(ff, weak, closed=True, dt=0.02)
+    assert out.engaged and all(out.motors[[0, 2, 3, 4, 5]] > 700) and out.motors[1] == 700
+    opened = reg.step(ff, weak, closed=False, dt=0.02)
+    assert not opened.engaged and opened.motors.tolist() == [700] * 6
+
+
+def test_no_contact_no_change():
+    reg = TactileRegulator()
+    out = reg.step(np.full(6, 300.0), TactileReading.zero(), closed=True, dt=0.02)
+    assert not out.engaged and out.motors.tolist() == [300] * 6

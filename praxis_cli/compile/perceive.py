@@ -1,0 +1,125 @@
+"""The I/O edge of compile: one pass over the recording for hands and objects, and the input checks.
+
+The hand estimator (``praxis_cli.perception.hands.estimate_hands`` by default, or any object with an
+``estimate(recording, options)`` method) receives a view of the recording whose ``frames()`` also feeds
+each frame to the ArUco tracker and keeps a coarse depth-validity mask, so images are decoded once.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from praxis_cli.compile.options import CompileOptions
+from praxis_cli.errors import InvalidInputError
+from praxis_cli.geometry import Side
+from praxis_cli.perception.objects import MarkerSpec, ObjectObservations, ObjectTracker
+
+DEPTH_CELL_PX = 8
+ProgressFn = Callable[[int, int], None]
+
+
+@dataclass(frozen=True)
+class Perception:
+    """What the recording gave: hand tracks, object observations, depth coverage, camera.
+
+    Attributes:
+        hands: side -> hand track (``HandTrack`` of the interface; a side never seen is absent).
+        objects: ArUco observations per object (camera frame).
+        depth_valid: (F, H/8, W/8) bool, depth present at the centre of each 8x8 cell of each frame.
+        frame_count: Frames in the recording.
+        T_robot_camera: (4, 4) colour optical frame in the robot frame.
+        intrinsics: The recording's colour intrinsics (``praxis_cli.recording.Intrinsics``).
+        camera_frame_id: Optical frame id.
+    """
+
+    hands: Mapping[Side, Any]
+    objects: ObjectObservations
+    depth_valid: np.ndarray
+    frame_count: int
+    T_robot_camera: np.ndarray
+    intrinsics: Any
+    camera_frame_id: str
+
+
+class FrameTap:
+    """A recording whose ``frames()`` also runs a per-frame callback (once per frame index)."""
+
+    def __init__(self, recording: Any, on_frame: Callable[[Any], None]) -> None:
+        self._recording, self._on_frame, self.count = recording, on_frame, 0
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._recording, name)
+
+    def frames(self) -> Iterator[Any]:
+        """The recording's frames, each shown to the callback the first time it passes."""
+        for frame in self._recording.frames():
+            if frame.index == self.count:
+                self._on_frame(frame)
+                self.count += 1
+            yield frame
+
+
+def marker_specs(task: Any) -> list[MarkerSpec]:
+    """The markers of a task's objects (not the fixture) as perception values."""
+    return [MarkerSpec(obj.name, m.dictionary, m.marker_id, m.size_m, m.T_object_marker.as_matrix())
+            for obj in task.objects for m in obj.markers]
+
+
+def _hand_options(options: CompileOptions) -> Any:
+    from praxis_cli.perception import hands
+
+    fields = {f.name for f in dataclasses.fields(hands.HandOptions)}
+    wanted = {"model_path": options.hand_model, "hand_model": options.hand_model,
+              "track_topic": options.hand_track_topic, "hand_track_topic": options.hand_track_topic,
+              "seed": options.seed}
+    return hands.HandOptions(**{k: v for k, v in wanted.items() if k in fields and v is not None})
+
+
+def _default_estimator() -> Any:
+    from praxis_cli.perception import hands
+
+    if not hasattr(hands, "estimate_hands"):
+        raise InvalidInputError("hand estimation is not available: praxis_cli.perception.hands has no estimate_hands")
+
+    class _Default:
+        def estimate(self, recording: Any, options: Any) -> Any:
+            return hands.estimate_hands(recording, options)
+
+    return _Default()
+
+
+def perceive(recording: Any, task: Any, options: CompileOptions, estimator: Any = None,
+             progress: ProgressFn | None = None) -> Perception:
+    """Run hand estimation and ArUco tracking over the recording in one decoding pass."""
+    intr = recording.intrinsics
+    tracker = ObjectTracker(marker_specs(task), intr.K, intr.distortion)
+    masks: list[np.ndarray] = []
+    total = max(int(getattr(recording, "color_count", 0)), 1)
+
+    def on_frame(frame: Any) -> None:
+        tracker.observe(frame.index, frame.color_rgb, frame.depth_mm)
+        c = DEPTH_CELL_PX // 2
+        masks.append(frame.depth_mm[c::DEPTH_CELL_PX, c::DEPTH_CELL_PX] > 0)
+        if progress is not None:
+            progress(frame.index + 1, total)
+
+    tap = FrameTap(recording, on_frame)
+    estimator = estimator or _default_estimator()
+    hands = estimator.estimate(tap, _maybe_options(options))
+    for _ in tap.frames() if tap.count == 0 else ():
+        pass
+    depth_valid = np.stack(masks) if masks else np.zeros((0, 1, 1), dtype=bool)
+    return Perception(dict(hands), tracker.result(), depth_valid, tap.count,
+                      recording.T_robot_camera.as_matrix(), intr, intr.frame_id)
+
+
+def _maybe_options(options: CompileOptions) -> Any:
+    try:
+        return _hand_options(options)
+    except (ImportError, AttributeError):
+        return None

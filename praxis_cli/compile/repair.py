@@ -1,0 +1,221 @@
+"""Compile-time verification and repair of keyframes, on top of ``praxis_cli.verification.check_skill``.
+
+Every keyframe goes through the foundation's checks (IK reach, joint limits, self-collision, hand). A
+keyframe whose arm fails (unreachable, out of limits, colliding) is repaired when a nearby feasible pose
+exists within ``max_position_m`` and ``max_rotation_rad`` of the demonstrated one: the candidates, by
+increasing deviation, are the pose the IK reaches closest to the target, then the target moved by 1 cm
+steps toward the shoulder, up, outward or forward (and the IK's closest pose to each). The first candidate
+that passes every check replaces the pose and the deviation is recorded (``Verification.repaired``,
+``repair_position_m``, ``repair_rotation_rad``, ``reasons``). A keyframe with no such candidate is dropped
+with its reasons. The whole skill is then checked again (the other arm's context changed) until stable.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from praxis_cli.geometry import SE3
+from praxis_cli.kinematics.collision import SelfCollisionChecker
+from praxis_cli.kinematics.ik import ArmKinematics
+from praxis_cli.kinematics.verify import set_arm, set_hand, verify_pose
+from praxis_cli.robots.assembly import FULL_JOINT_NAMES, g1_revo2_model
+from praxis_cli.robots.frames import link_transform
+from praxis_cli.schema import IKSolution, Keyframe, Pose, SkillV1, Verification
+from praxis_cli.verification import CheckOptions, KeyframeResult, SkillReport, check_skill, rest_arm_posture
+
+RepairFn = Callable[[Keyframe], Keyframe]
+
+
+@dataclass(frozen=True)
+class RepairOptions:
+    """Tolerances of keyframe repair.
+
+    Attributes:
+        max_position_m: Largest position change of a repaired pose [m].
+        max_rotation_rad: Largest rotation change of a repaired pose [rad].
+        step_m: Spacing of the translated candidates [m].
+        max_rounds: Check-repair rounds before giving up on convergence.
+    """
+
+    max_position_m: float = 0.05
+    max_rotation_rad: float = 0.35
+    step_m: float = 0.01
+    max_rounds: int = 3
+
+
+@dataclass(frozen=True)
+class Dropped:
+    """A keyframe removed by verification: arm, time [s], frame index, step and why."""
+
+    side: str
+    t_s: float
+    frame_index: int
+    step: str
+    reasons: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class VerifiedSkill:
+    """The outcome of :func:`verify_and_repair`: the final skill, its check report, what was dropped."""
+
+    skill: SkillV1
+    report: SkillReport
+    dropped: tuple[Dropped, ...]
+    repaired: int
+
+
+def _shoulder(side: str) -> np.ndarray:
+    """Shoulder pitch joint position (3,) in the robot frame [m] at zero waist."""
+    return link_transform(g1_revo2_model(), f"{side}_shoulder_pitch_link", {})[:3, 3]
+
+
+def _directions(side: str, position: np.ndarray) -> list[np.ndarray]:
+    toward = _shoulder(side) - position
+    toward /= max(np.linalg.norm(toward), 1e-9)
+    outward = np.array([0.0, 1.0 if side == "left" else -1.0, 0.0])
+    return [toward, np.array([0.0, 0.0, 1.0]), outward, np.array([1.0, 0.0, 0.0])]
+
+
+def candidates(target: SE3, side: str, kin: ArmKinematics, options: RepairOptions) -> list[SE3]:
+    """Nearby poses to try, by increasing position deviation from ``target``."""
+    out = []
+    steps = np.arange(options.step_m, options.max_position_m + 1e-9, options.step_m)
+    moved = [target] + [SE3.from_rotation_translation(target.rotation, target.translation + d * u)
+                        for d in steps for u in _directions(side, np.asarray(target.translation))]
+    for T in moved:
+        result = kin.solve_ik(T, side)
+        out += [T, kin.forward(result.q, side)]
+    within = [T for T in out if _within(target, T, options)]
+    return sorted(within[1:], key=lambda T: target.distance_to(T))
+
+
+def _within(a: SE3, b: SE3, options: RepairOptions) -> bool:
+    pos, rot = a.distance_to(b)
+    return pos <= options.max_position_m + 1e-9 and rot <= options.max_rotation_rad + 1e-9
+
+
+def _context(skill: SkillV1, report: SkillReport, side: str, t_s: float, kin: ArmKinematics) -> np.ndarray:
+    """(51,) configuration of the other arm and both hands at ``t_s``, from the checked solutions."""
+    q = np.zeros(len(FULL_JOINT_NAMES))
+    other = "right" if side == "left" else "left"
+    results = [r for r in report.keyframes if r.side == other]
+    keyframes = getattr(skill.arms, other)
+    if results:
+        times = np.array([r.t_s for r in results])
+        q_arm = np.array([np.interp(t_s, times, np.array([r.q_arm for r in results])[:, j])
+                          for j in range(len(results[0].q_arm))])
+        hand = np.array([np.interp(t_s, times, np.array([k.hand_angles_deg for k in keyframes])[:, j])
+                         for j in range(11)])
+    else:
+        q_arm, hand = rest_arm_posture(kin, other), np.zeros(11)
+    set_arm(q, kin, other, q_arm)
+    set_hand(q, other, hand)
+    return q
+
+
+def repair_keyframe(kf: Keyframe, side: str, base_q: np.ndarray, kin: ArmKinematics,
+                    checker: SelfCollisionChecker, options: RepairOptions) -> tuple[SE3, float, float, np.ndarray] | None:
+    """The nearest feasible pose to a failing keyframe's, its deviation [m, rad] and arm joints, or None.
+
+    The pose itself comes first (deviation 0): IK from the nominal posture may find another arm
+    configuration that is collision-free.
+    """
+    target = kf.T_robot_ee.to_se3()
+    hands = {side: np.asarray(kf.hand_angles_deg)}
+    for T in [target, *candidates(target, side, kin, options)]:
+        check = verify_pose({side: T}, kin, checker, hand_angles_deg=hands, base_q_full=base_q)
+        if check.ok:
+            pos, rot = target.distance_to(T)
+            q = np.array([check.q_full[FULL_JOINT_NAMES.index(n)] for n in kin.joint_names(side)])
+            return T, pos, rot, q
+    return None
+
+
+def _arm_failed(result: KeyframeResult) -> bool:
+    return not (result.reached and result.within_limits and result.collision_free)
+
+
+def _moved(kf: Keyframe, T: SE3, pos: float, rot: float, q: np.ndarray, names: tuple[str, ...],
+           reasons: tuple[str, ...]) -> Keyframe:
+    T_object_ee = None
+    if kf.reference_object is not None:
+        T_object_ee = Pose.from_se3(kf.object_poses[kf.reference_object].to_se3().inverse() @ T)
+    note = f"repaired: moved {pos * 1e3:.1f} mm / {np.degrees(rot):.1f} deg to a feasible pose"
+    verification = Verification(reached=False, position_error_m=0.0, rotation_error_rad=0.0, within_limits=False,
+                                collision_free=False, min_clearance_m=0.0, hand_ok=True, repaired=True,
+                                repair_position_m=pos, repair_rotation_rad=rot, reasons=[*reasons, note])
+    return kf.model_copy(update={"T_robot_ee": Pose.from_se3(T), "T_object_ee": T_object_ee,
+                                 "verification": verification,
+                                 "ik": IKSolution(joint_names=list(names), positions_rad=[float(v) for v in q])})
+
+
+def _repair_round(skill: SkillV1, report: SkillReport, kin, checker, options) -> tuple[SkillV1, list[Dropped], int]:
+    arms, dropped, repaired = {"left": [], "right": []}, [], 0
+    results = {(r.side, r.index): r for r in report.keyframes}
+    for side in ("left", "right"):
+        for k, kf in enumerate(getattr(skill.arms, side)):
+            r = results[(side, k)]
+            if r.ok or not _arm_failed(r):
+                arms[side].append(kf)
+                continue
+            fix = repair_keyframe(kf, side, _context(skill, report, side, kf.t_s, kin), kin, checker, options)
+            if fix is None:
+                dropped.append(Dropped(side, kf.t_s, kf.frame_index, kf.step, r.reasons))
+            else:
+                arms[side].append(_moved(kf, *fix, kin.joint_names(side), r.reasons))
+                repaired += 1
+    return skill.model_copy(update={"arms": skill.arms.model_copy(update=arms)}), dropped, repaired
+
+
+def _record(kf: Keyframe, r: KeyframeResult) -> Keyframe:
+    """The keyframe with its verification record and IK solution from the final check."""
+    prior = kf.verification
+    reasons = list(prior.reasons) if prior is not None and prior.repaired else []
+    verification = Verification(
+        reached=r.reached, position_error_m=r.position_error_m, rotation_error_rad=r.rotation_error_rad,
+        within_limits=r.within_limits, collision_free=r.collision_free,
+        min_clearance_m=float(min(r.min_clearance_m, 10.0)), hand_ok=r.hand_ok,
+        repaired=bool(prior is not None and prior.repaired),
+        repair_position_m=prior.repair_position_m if prior is not None else 0.0,
+        repair_rotation_rad=prior.repair_rotation_rad if prior is not None else 0.0,
+        reasons=reasons + list(r.reasons))
+    ik = IKSolution(joint_names=list(r.joint_names), positions_rad=[float(v) for v in r.q_arm])
+    return kf.model_copy(update={"verification": verification, "ik": ik})
+
+
+def _drop_failing(skill: SkillV1, report: SkillReport) -> tuple[SkillV1, list[Dropped]]:
+    arms, dropped = {"left": [], "right": []}, []
+    results = {(r.side, r.index): r for r in report.keyframes}
+    for side in ("left", "right"):
+        for k, kf in enumerate(getattr(skill.arms, side)):
+            r = results[(side, k)]
+            if _arm_failed(r):
+                dropped.append(Dropped(side, kf.t_s, kf.frame_index, kf.step, r.reasons))
+            else:
+                arms[side].append(kf)
+    return skill.model_copy(update={"arms": skill.arms.model_copy(update=arms)}), dropped
+
+
+def verify_and_repair(skill: SkillV1, options: RepairOptions = RepairOptions(),
+                      check: CheckOptions = CheckOptions(), kin: ArmKinematics | None = None,
+                      checker: SelfCollisionChecker | None = None) -> VerifiedSkill:
+    """Check every keyframe, repair or drop the failing ones, and record the final verification."""
+    kin, checker = kin or ArmKinematics(), checker or SelfCollisionChecker()
+    report = check_skill(skill, options=check, kin=kin, checker=checker)
+    skill, dropped, repaired = _repair_round(skill, report, kin, checker, options)
+    for _ in range(options.max_rounds):
+        report = check_skill(skill, options=check, kin=kin, checker=checker)
+        if not any(_arm_failed(r) for r in report.keyframes):
+            break
+        skill, more = _drop_failing(skill, report)
+        dropped += more
+    else:
+        report = check_skill(skill, options=check, kin=kin, checker=checker)
+    arms = {side: [_record(kf, r) for kf, r in zip(getattr(skill.arms, side),
+                                                   [r for r in report.keyframes if r.side == side], strict=True)]
+            for side in ("left", "right")}
+    final = skill.model_copy(update={"arms": skill.arms.model_copy(update=arms)})
+    return VerifiedSkill(final, report, tuple(dropped), repaired)

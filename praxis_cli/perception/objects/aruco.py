@@ -1,0 +1,106 @@
+"""ArUco detection and marker pose: OpenCV's ArucoDetector, IPPE_SQUARE PnP, depth refinement.
+
+Marker frame (OpenCV): origin at the marker centre, x right, y up as seen from the front, z out of the
+face; corners in the detector's order top-left, top-right, bottom-right, bottom-left. Poses are
+``T_camera_marker`` (4, 4) in the colour optical frame (x right, y down, z forward) [m].
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+DEPTH_WINDOW_PX = 2
+MAX_DEPTH_CORRECTION = 0.15
+"""Largest relative change of the marker distance that depth may make (else PnP is kept)."""
+
+
+@dataclass(frozen=True)
+class MarkerDetection:
+    """One detected marker: its id and image corners (4, 2) [px] (TL, TR, BR, BL)."""
+
+    marker_id: int
+    corners_px: np.ndarray
+
+
+def make_detector(dictionary: str):  # noqa: ANN201 - cv2 type
+    """A cv2.aruco.ArucoDetector for a predefined dictionary name (e.g. ``DICT_4X4_50``), subpixel corners."""
+    import cv2
+
+    params = cv2.aruco.DetectorParameters()
+    params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+    d = cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, dictionary))
+    return cv2.aruco.ArucoDetector(d, params)
+
+
+def detect_markers(gray: np.ndarray, detector) -> list[MarkerDetection]:  # noqa: ANN001 - cv2 type
+    """Markers found in a grey image (H, W) uint8, sorted by id."""
+    corners, ids, _ = detector.detectMarkers(gray)
+    if ids is None:
+        return []
+    found = [MarkerDetection(int(i), np.asarray(c, dtype=float).reshape(4, 2)) for c, i in zip(corners, ids.ravel())]
+    return sorted(found, key=lambda m: m.marker_id)
+
+
+def marker_object_points(size_m: float) -> np.ndarray:
+    """The 4 corners (4, 3) [m] in the marker frame, in the detector's order."""
+    h = size_m / 2.0
+    return np.array([[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]])
+
+
+def marker_pose(corners_px: np.ndarray, size_m: float, K: np.ndarray, distortion: np.ndarray) -> np.ndarray | None:
+    """``T_camera_marker`` (4, 4) from the corners by PnP (IPPE_SQUARE), or None if PnP fails."""
+    import cv2
+
+    ok, rvec, tvec = cv2.solvePnP(marker_object_points(size_m), corners_px.reshape(4, 1, 2), K, distortion,
+                                  flags=cv2.SOLVEPNP_IPPE_SQUARE)
+    if not ok or tvec[2, 0] <= 0:
+        return None
+    T = np.eye(4)
+    T[:3, :3] = cv2.Rodrigues(rvec)[0]
+    T[:3, 3] = tvec.ravel()
+    return T
+
+
+def _depth_at(depth_mm: np.ndarray, u: float, v: float) -> float:
+    """Median valid depth [m] in a small window around pixel (u, v); NaN when none."""
+    h, w = depth_mm.shape
+    ui, vi = int(round(u)), int(round(v))
+    r = DEPTH_WINDOW_PX
+    patch = depth_mm[max(vi - r, 0): min(vi + r + 1, h), max(ui - r, 0): min(ui + r + 1, w)]
+    valid = patch[patch > 0]
+    return float(np.median(valid)) / 1000.0 if valid.size else float("nan")
+
+
+def refine_with_depth(
+    T_camera_marker: np.ndarray, corners_px: np.ndarray, depth_mm: np.ndarray, K: np.ndarray
+) -> np.ndarray:
+    """Scale the PnP translation along its ray so the marker's depth matches the depth image.
+
+    The depth at the marker centre and at points a quarter of the way in from each corner (inside the
+    black border, away from the silhouette) is compared with the depth of the PnP marker plane on the
+    same pixel rays; the median ratio rescales the translation (rotation kept). Returns the PnP pose when
+    fewer than 3 samples have depth or the correction exceeds ``MAX_DEPTH_CORRECTION``.
+
+    Args:
+        T_camera_marker: (4, 4) PnP pose [m].
+        corners_px: (4, 2) detected corners [px].
+        depth_mm: (H, W) depth aligned to colour [mm], 0 = none.
+        K: (3, 3) camera matrix [px].
+    """
+    centre = corners_px.mean(axis=0)
+    samples = np.vstack([centre, centre + 0.5 * (corners_px - centre)])
+    measured = np.array([_depth_at(depth_mm, u, v) for u, v in samples])
+    rays = np.linalg.solve(K, np.vstack([samples.T, np.ones(len(samples))])).T  # (5, 3), z = 1
+    normal, origin = T_camera_marker[:3, 2], T_camera_marker[:3, 3]
+    plane_z = (normal @ origin) / (rays @ normal)
+    ok = np.isfinite(measured) & (plane_z > 0)
+    if np.count_nonzero(ok) < 3:
+        return T_camera_marker
+    ratio = float(np.median(measured[ok] / plane_z[ok]))
+    if abs(ratio - 1.0) > MAX_DEPTH_CORRECTION:
+        return T_camera_marker
+    out = np.array(T_camera_marker, dtype=float)
+    out[:3, 3] *= ratio
+    return out

@@ -1,0 +1,50 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from praxis_cli.geometry import Side
+from praxis_cli.perception.hands.fit import ClipObservations, fit_hand
+from praxis_cli.perception.hands.track import FitOptions
+from tests.perception.hands.clips import INTRINSICS, make_clip, rotation_error_deg
+
+
+def _errors(clip, result, frames):
+    position = np.linalg.norm(
+        result.T_camera_wrist[frames, :3, 3] - clip.T_camera_wrist[frames, :3, 3], axis=1
+    )
+    rotation = rotation_error_deg(result.T_camera_wrist[frames, :3, :3], clip.T_camera_wrist[frames, :3, :3])
+    return position, rotation, np.abs(result.angles_deg[frames] - clip.angles_deg[frames])
+
+
+@pytest.mark.parametrize("side", list(Side))
+def test_fit_recovers_a_known_trajectory_from_noisy_2d_and_depth(side: Side) -> None:
+    clip = make_clip(120, side, seed=2, gap=(60, 66))
+    result = fit_hand(
+        ClipObservations.stack(clip.observations), INTRINSICS, side, FitOptions(), dt_s=clip.dt_s
+    )
+    seen = np.array([o is not None for o in clip.observations])
+    position, rotation, angles = _errors(clip, result, seen)
+    assert np.median(position) < 0.004 and np.percentile(position, 95) < 0.012
+    assert np.median(rotation) < 3.0 and np.percentile(rotation, 95) < 8.0
+    assert np.median(angles) < 3.0
+    assert np.max(np.abs(result.bone_lengths_m - clip.bones_m)) < 0.004
+    gap_position, _, _ = _errors(clip, result, ~seen)  # bridged by the smoothness prior
+    assert np.max(gap_position) < 0.03
+
+
+def test_fit_is_deterministic() -> None:
+    clip = make_clip(40, Side.RIGHT, seed=3)
+    obs = ClipObservations.stack(clip.observations)
+    a = fit_hand(obs, INTRINSICS, Side.RIGHT, FitOptions(iterations=30), dt_s=clip.dt_s, seed=7)
+    b = fit_hand(obs, INTRINSICS, Side.RIGHT, FitOptions(iterations=30), dt_s=clip.dt_s, seed=7)
+    assert np.array_equal(a.T_camera_wrist, b.T_camera_wrist) and np.array_equal(a.angles_deg, b.angles_deg)
+
+
+def test_fit_is_better_than_its_closed_form_start() -> None:
+    clip = make_clip(60, Side.LEFT, seed=4)
+    obs = ClipObservations.stack(clip.observations)
+    start = fit_hand(obs, INTRINSICS, Side.LEFT, FitOptions(iterations=0), dt_s=clip.dt_s)
+    fitted = fit_hand(obs, INTRINSICS, Side.LEFT, FitOptions(), dt_s=clip.dt_s)
+    assert np.nanmedian(fitted.pixel_residual_px) < 0.8 * np.nanmedian(start.pixel_residual_px)
+    assert np.median(_errors(clip, fitted, slice(None))[2]) < np.median(_errors(clip, start, slice(None))[2])

@@ -23,8 +23,27 @@ ALLOWED: dict[str, set[str]] = {
     "perception": {"geometry", "robots", "recording"},
     "tasks": {"geometry", "robots"},
     "synth": {"geometry", "robots", "recording", "perception", "tasks"},
-    "compile": {"geometry", "robots", "kinematics", "schema", "verification", "recording", "perception", "tasks"},
-    "runtime": {"geometry", "robots", "kinematics", "schema", "verification", "recording", "perception", "tasks", "compile"},
+    "compile": {
+        "geometry",
+        "robots",
+        "kinematics",
+        "schema",
+        "verification",
+        "recording",
+        "perception",
+        "tasks",
+    },
+    "runtime": {
+        "geometry",
+        "robots",
+        "kinematics",
+        "schema",
+        "verification",
+        "recording",
+        "perception",
+        "tasks",
+        "compile",
+    },
     "backends": {"geometry", "robots", "kinematics", "schema", "perception", "tasks", "runtime", "recording"},
     "cli": {"*"},
 }
@@ -69,7 +88,9 @@ def test_imports_point_one_way(path: Path) -> None:
 @pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
 def test_heavy_modules_are_imported_lazily(path: Path) -> None:
     for name in _imports(ast.parse(path.read_text()), top_level_only=True):
-        assert name not in LAZY_ONLY and name.split(".")[0] not in LAZY_ONLY, f"{path.name} imports {name} at module level"
+        assert name not in LAZY_ONLY and name.split(".")[0] not in LAZY_ONLY, (
+            f"{path.name} imports {name} at module level"
+        )
 
 
 def test_geometry_imports_only_numpy() -> None:
@@ -83,7 +104,11 @@ def test_geometry_imports_only_numpy() -> None:
 
 def test_cli_start_up_imports_no_heavy_module() -> None:
     code = "import sys, json, praxis_cli.cli.app; print(json.dumps(sorted(sys.modules)))"
-    loaded = set(json.loads(subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True).stdout))
+    loaded = set(
+        json.loads(
+            subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True).stdout
+        )
+    )
     assert not {m for m in loaded if m.split(".")[0] in HEAVY}
 
 

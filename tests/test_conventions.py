@@ -46,7 +46,9 @@ def test_quaternions_are_wxyz_hamilton() -> None:
     w1, v1, w2, v2 = a[0], a[1:], b[0], b[1:]
     hamilton = np.concatenate([[w1 * w2 - v1 @ v2], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
     np.testing.assert_allclose(
-        (SO3.from_quat_wxyz(a) @ SO3.from_quat_wxyz(b)).matrix, SO3.from_quat_wxyz(hamilton).matrix, atol=1e-12
+        (SO3.from_quat_wxyz(a) @ SO3.from_quat_wxyz(b)).matrix,
+        SO3.from_quat_wxyz(hamilton).matrix,
+        atol=1e-12,
     )
 
 
@@ -56,7 +58,9 @@ def test_pinocchio_quaternion_coefficients_are_xyzw() -> None:
     rot = SO3.from_rpy(0.3, -0.2, 1.1)
     coeffs = pin.Quaternion(np.array(rot.matrix)).coeffs()
     np.testing.assert_allclose(np.abs(coeffs), np.abs(quat_xyzw_from_wxyz(rot.as_quat_wxyz())), atol=1e-12)
-    np.testing.assert_allclose(quat_wxyz_from_xyzw(quat_xyzw_from_wxyz([1.0, 2.0, 3.0, 4.0])), [1.0, 2.0, 3.0, 4.0])
+    np.testing.assert_allclose(
+        quat_wxyz_from_xyzw(quat_xyzw_from_wxyz([1.0, 2.0, 3.0, 4.0])), [1.0, 2.0, 3.0, 4.0]
+    )
 
 
 def test_mujoco_quaternions_are_wxyz() -> None:
@@ -72,7 +76,9 @@ def test_rpy_is_urdf_fixed_axis_xyz() -> None:
     import pinocchio as pin
 
     roll, pitch, yaw = 0.4, -0.7, 2.0
-    np.testing.assert_allclose(SO3.from_rpy(roll, pitch, yaw).matrix, pin.rpy.rpyToMatrix(roll, pitch, yaw), atol=1e-12)
+    np.testing.assert_allclose(
+        SO3.from_rpy(roll, pitch, yaw).matrix, pin.rpy.rpyToMatrix(roll, pitch, yaw), atol=1e-12
+    )
 
 
 def test_twists_are_linear_then_angular_like_pinocchio_motion() -> None:
@@ -109,16 +115,36 @@ def test_mediapipe_landmark_table_matches_mediapipe() -> None:
 
     assert LANDMARK_NAMES == tuple(lm.name for lm in sorted(HandLandmark, key=int))
     assert [LANDMARK_NAMES[i] for i in FINGER_CHAINS["index"]] == [
-        "INDEX_FINGER_MCP", "INDEX_FINGER_PIP", "INDEX_FINGER_DIP", "INDEX_FINGER_TIP"]
+        "INDEX_FINGER_MCP",
+        "INDEX_FINGER_PIP",
+        "INDEX_FINGER_DIP",
+        "INDEX_FINGER_TIP",
+    ]
 
 
 def test_revo2_joint_and_motor_orders() -> None:
     assert REVO2_JOINT_NAMES == (
-        "thumb_metacarpal", "thumb_proximal", "thumb_distal", "index_proximal", "index_distal",
-        "middle_proximal", "middle_distal", "ring_proximal", "ring_distal", "pinky_proximal", "pinky_distal")
+        "thumb_metacarpal",
+        "thumb_proximal",
+        "thumb_distal",
+        "index_proximal",
+        "index_distal",
+        "middle_proximal",
+        "middle_distal",
+        "ring_proximal",
+        "ring_distal",
+        "pinky_proximal",
+        "pinky_distal",
+    )
     # The SDK's set_finger_positions order: Thumb, ThumbAux, Index, Middle, Ring, Pinky.
     assert REVO2_MOTOR_JOINTS == (
-        "thumb_proximal", "thumb_metacarpal", "index_proximal", "middle_proximal", "ring_proximal", "pinky_proximal")
+        "thumb_proximal",
+        "thumb_metacarpal",
+        "index_proximal",
+        "middle_proximal",
+        "ring_proximal",
+        "pinky_proximal",
+    )
     assert REVO2_MIMIC["thumb_distal"] == ("thumb_proximal", 1.0)
     assert {ratio for _, ratio in REVO2_MIMIC.values()} == {1.0, 1.155}
 
@@ -127,4 +153,6 @@ def test_g1_joints_are_in_dds_motor_index_order() -> None:
     assert len(G1_JOINT_NAMES) == 29
     assert G1_JOINT_NAMES[0] == "left_hip_pitch_joint" and G1_JOINT_NAMES[12] == "waist_yaw_joint"
     assert G1_JOINT_NAMES[15:22] == LEFT_ARM_JOINT_NAMES and G1_JOINT_NAMES[22:29] == RIGHT_ARM_JOINT_NAMES
-    assert LEFT_ARM_JOINT_NAMES[3] == "left_elbow_joint" and RIGHT_ARM_JOINT_NAMES[-1] == "right_wrist_yaw_joint"
+    assert (
+        LEFT_ARM_JOINT_NAMES[3] == "left_elbow_joint" and RIGHT_ARM_JOINT_NAMES[-1] == "right_wrist_yaw_joint"
+    )

@@ -22,8 +22,12 @@ def _check_one(path: Path, kin: Any, checker: Any) -> dict[str, Any]:
     try:
         report = check_skill(load_skill(path), str(path), kin=kin, checker=checker)
     except PraxisError as err:
-        return {"source": str(path), "valid": False, "error": " ".join(str(err).split()),
-                "exit_code": int(err.exit_code)}
+        return {
+            "source": str(path),
+            "valid": False,
+            "error": " ".join(str(err).split()),
+            "exit_code": int(err.exit_code),
+        }
     doc = report.to_dict()
     doc["exit_code"] = int(ExitCode.OK if report.valid else ExitCode.VERIFICATION_FAILED)
     return doc
@@ -49,18 +53,41 @@ def _print_table(doc: dict[str, Any]) -> None:
         console.print(f"[bold red]INVALID[/] {doc['error']}")
         return
     table = Table(title=f"{doc['source']} ({doc['task']})", title_justify="left")
-    for col in ("arm", "kf", "t [s]", "step", "reach", "pos [mm]", "rot [deg]", "limits", "collision", "clear [mm]", "hand"):
+    for col in (
+        "arm",
+        "kf",
+        "t [s]",
+        "step",
+        "reach",
+        "pos [mm]",
+        "rot [deg]",
+        "limits",
+        "collision",
+        "clear [mm]",
+        "hand",
+    ):
         table.add_column(col, justify="right" if "[" in col or col == "kf" else "left")
     mark = lambda ok: "[green]ok[/]" if ok else "[red]FAIL[/]"  # noqa: E731
     for kf in doc["keyframes"]:
-        table.add_row(kf["side"], str(kf["index"]), f"{kf['t_s']:.2f}", kf["step"], mark(kf["reached"]),
-                      f"{kf['position_error_m'] * 1e3:.2f}", f"{math.degrees(kf['rotation_error_rad']):.2f}",
-                      mark(kf["within_limits"]), mark(kf["collision_free"]), _mm(kf["min_clearance_m"]),
-                      mark(kf["hand_ok"]))
+        table.add_row(
+            kf["side"],
+            str(kf["index"]),
+            f"{kf['t_s']:.2f}",
+            kf["step"],
+            mark(kf["reached"]),
+            f"{kf['position_error_m'] * 1e3:.2f}",
+            f"{math.degrees(kf['rotation_error_rad']):.2f}",
+            mark(kf["within_limits"]),
+            mark(kf["collision_free"]),
+            _mm(kf["min_clearance_m"]),
+            mark(kf["hand_ok"]),
+        )
     console.print(table)
     bad_paths = sum(1 for p in doc["paths"] if not p["collision_free"])
-    console.print(f"paths between keyframes: {len(doc['paths'])} checked, {bad_paths} colliding; "
-                  f"minimum clearance {_mm(doc['min_clearance_m'])} mm")
+    console.print(
+        f"paths between keyframes: {len(doc['paths'])} checked, {bad_paths} colliding; "
+        f"minimum clearance {_mm(doc['min_clearance_m'])} mm"
+    )
     for line in doc["failures"]:
         console.print(f"[red]FAIL[/] {line}")
     console.print("[bold green]VALID[/]" if doc["valid"] else "[bold red]NOT VALID[/]")
@@ -84,26 +111,44 @@ def validate(skills: SkillPaths, json_output: JsonFlag = False) -> None:
     raise typer.Exit(int(_overall(results)))
 
 
-def inspect(skill: Annotated[Path, typer.Argument(help="Skill file to summarise.")], json_output: JsonFlag = False) -> None:
+def inspect(
+    skill: Annotated[Path, typer.Argument(help="Skill file to summarise.")], json_output: JsonFlag = False
+) -> None:
     """Print a summary of a skill file: steps, keyframes per arm, objects."""
     from praxis_cli.schema import load_skill
 
     s = load_skill(skill)
     summary = {
-        "source": str(skill), "task": s.task, "schema_version": s.schema_version,
-        "steps": [{"name": st.name, "arm": st.arm,
-                   "keyframes": {side: sum(1 for k in getattr(s.arms, side) if k.step == st.name) for side in ("left", "right")}}
-                  for st in s.steps],
+        "source": str(skill),
+        "task": s.task,
+        "schema_version": s.schema_version,
+        "steps": [
+            {
+                "name": st.name,
+                "arm": st.arm,
+                "keyframes": {
+                    side: sum(1 for k in getattr(s.arms, side) if k.step == st.name)
+                    for side in ("left", "right")
+                },
+            }
+            for st in s.steps
+        ],
         "keyframes": {"left": len(s.arms.left), "right": len(s.arms.right)},
         "objects": [{"name": o.name, "perception": o.perception.kind} for o in s.objects],
-        "recording": s.provenance.recording, "praxis_version": s.provenance.praxis_version,
+        "recording": s.provenance.recording,
+        "praxis_version": s.provenance.praxis_version,
     }
     if json_output:
         print_json(summary)
         return
     console = stderr_console()
-    console.print(f"[bold]{s.task}[/] ({s.schema_version}) from {s.provenance.recording}, praxis {s.provenance.praxis_version}")
+    console.print(
+        f"[bold]{s.task}[/] ({s.schema_version}) from {s.provenance.recording}, praxis {s.provenance.praxis_version}"
+    )
     console.print(f"keyframes: left {summary['keyframes']['left']}, right {summary['keyframes']['right']}")
     for st in summary["steps"]:
-        console.print(f"  step {st['name']!r} ({st['arm']}): left {st['keyframes']['left']}, right {st['keyframes']['right']} keyframes")
+        console.print(
+            f"  step {st['name']!r} ({st['arm']}): "
+            f"left {st['keyframes']['left']}, right {st['keyframes']['right']} keyframes"
+        )
     console.print("objects: " + ", ".join(f"{o['name']} ({o['perception']})" for o in summary["objects"]))

@@ -24,12 +24,9 @@ def _left_jacobian(omega: FloatArray) -> FloatArray:
     theta = float(np.linalg.norm(omega))
     k = skew(omega)
     if theta < _SMALL_ANGLE:
-        return np.eye(3) + 0.5 * k + k @ k / 6.0
-    return (
-        np.eye(3)
-        + (1.0 - np.cos(theta)) / theta**2 * k
-        + (theta - np.sin(theta)) / theta**3 * k @ k
-    )
+        return np.asarray(np.eye(3) + 0.5 * k + k @ k / 6.0, dtype=np.float64)
+    a, b = (1.0 - np.cos(theta)) / theta**2, (theta - np.sin(theta)) / theta**3
+    return np.asarray(np.eye(3) + a * k + b * k @ k, dtype=np.float64)
 
 
 def _left_jacobian_inverse(omega: FloatArray) -> FloatArray:
@@ -86,7 +83,9 @@ class SE3:
         """
         m = frozen(matrix, (4, 4), "homogeneous matrix")
         if not np.allclose(m[3], [0.0, 0.0, 0.0, 1.0], atol=1e-9):
-            raise InvalidInputError(f"last row of homogeneous matrix is {m[3].tolist()}, expected [0, 0, 0, 1]")
+            raise InvalidInputError(
+                f"last row of homogeneous matrix is {m[3].tolist()}, expected [0, 0, 0, 1]"
+            )
         return SE3(SO3.from_matrix(m[:3, :3]), m[:3, 3])
 
     @staticmethod
@@ -146,13 +145,17 @@ class SE3:
     def __matmul__(self, other: SE3 | FloatArray) -> SE3 | FloatArray:
         """Compose with another transform, or transform points of shape (3,) or (N, 3)."""
         if isinstance(other, SE3):
-            return SE3(self.rotation @ other.rotation, self.rotation.matrix @ other.translation + self.translation)
+            return SE3(
+                self.rotation @ other.rotation, self.rotation.matrix @ other.translation + self.translation
+            )
         points = np.asarray(other, dtype=np.float64)
         return points @ self.rotation.matrix.T + self.translation
 
     def distance_to(self, other: SE3) -> tuple[float, float]:
         """Position distance [m] and rotation angle [rad] between this transform and ``other``."""
-        return float(np.linalg.norm(self.translation - other.translation)), self.rotation.angle_to(other.rotation)
+        return float(np.linalg.norm(self.translation - other.translation)), self.rotation.angle_to(
+            other.rotation
+        )
 
     def __repr__(self) -> str:
         q, t = self.as_quat_wxyz_xyz()

@@ -49,7 +49,9 @@ class SO3:
         m = frozen(matrix, (3, 3), "rotation matrix")
         err = float(np.max(np.abs(m.T @ m - np.eye(3))))
         if err > tol or np.linalg.det(m) <= 0.0:
-            raise InvalidInputError(f"matrix is not a rotation (orthonormality error {err:.2e}, tol {tol:.0e})")
+            raise InvalidInputError(
+                f"matrix is not a rotation (orthonormality error {err:.2e}, tol {tol:.0e})"
+            )
         u, _, vt = np.linalg.svd(m)
         return SO3(u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt)
 
@@ -78,8 +80,10 @@ class SO3:
     @staticmethod
     def from_rpy(roll: float, pitch: float, yaw: float) -> SO3:
         """URDF roll-pitch-yaw [rad]: ``Rz(yaw) @ Ry(pitch) @ Rx(roll)`` (fixed axes X, then Y, then Z)."""
-        return SO3.exp(np.array([0.0, 0.0, yaw])) @ SO3.exp(np.array([0.0, pitch, 0.0])) @ SO3.exp(
-            np.array([roll, 0.0, 0.0])
+        return (
+            SO3.exp(np.array([0.0, 0.0, yaw]))
+            @ SO3.exp(np.array([0.0, pitch, 0.0]))
+            @ SO3.exp(np.array([roll, 0.0, 0.0]))
         )
 
     @staticmethod
@@ -102,15 +106,15 @@ class SO3:
         cos_theta = (np.trace(r) - 1.0) / 2.0
         theta = float(np.arctan2(np.linalg.norm(s), cos_theta))
         if theta < _SMALL_ANGLE:
-            return s
+            return np.asarray(s, dtype=np.float64)
         if np.pi - theta > _NEAR_PI:
-            return theta / np.sin(theta) * s
+            return np.asarray(theta / np.sin(theta) * s, dtype=np.float64)
         sym = (r + r.T) / 2.0 - cos_theta * np.eye(3)  # (1 - cos) axis axis^T
         col = int(np.argmax(np.diag(sym)))
         axis = sym[:, col] / np.linalg.norm(sym[:, col])
         if float(axis @ s) < 0.0:
             axis = -axis
-        return theta * axis
+        return np.asarray(theta * axis, dtype=np.float64)
 
     def as_matrix(self) -> FloatArray:
         """The (3, 3) rotation matrix (read-only)."""
@@ -124,7 +128,14 @@ class SO3:
         i = int(np.argmax(candidates))
         if i == 0:
             w = np.sqrt(1.0 + trace) / 2.0
-            q = np.array([w, (r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), (r[1, 0] - r[0, 1]) / (4 * w)])
+            q = np.array(
+                [
+                    w,
+                    (r[2, 1] - r[1, 2]) / (4 * w),
+                    (r[0, 2] - r[2, 0]) / (4 * w),
+                    (r[1, 0] - r[0, 1]) / (4 * w),
+                ]
+            )
         else:
             j, k = (i % 3) + 1, ((i + 1) % 3) + 1
             a, b, c = i - 1, j - 1, k - 1
@@ -134,7 +145,7 @@ class SO3:
             q[i] = v
             q[j] = (r[b, a] + r[a, b]) / (4 * v)
             q[k] = (r[c, a] + r[a, c]) / (4 * v)
-        q = q / np.linalg.norm(q)
+        q = np.asarray(q / np.linalg.norm(q), dtype=np.float64)
         return q if q[0] >= 0.0 else -q
 
     def as_rpy(self) -> FloatArray:

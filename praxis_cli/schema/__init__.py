@@ -10,9 +10,26 @@ from praxis_cli.schema.common import (
     SkillObject,
     Step,
 )
-from praxis_cli.schema.io import Skill, dump_skill, load_skill, parse_skill, save_skill, supported_versions, write_atomic
+from praxis_cli.schema.io import (
+    Skill,
+    dump_skill,
+    load_skill,
+    parse_skill,
+    save_skill,
+    supported_versions,
+    write_atomic,
+)
 from praxis_cli.schema.jsonschema import skill_json_schema, skill_json_schema_text
-from praxis_cli.schema.skill_v1 import SCHEMA_VERSION_V1, Arms, IKSolution, Keyframe, Provenance, Robot, SkillV1, Verification
+from praxis_cli.schema.skill_v1 import (
+    SCHEMA_VERSION_V1,
+    Arms,
+    IKSolution,
+    Keyframe,
+    Provenance,
+    Robot,
+    SkillV1,
+    Verification,
+)
 
 __all__ = [
     "SCHEMA_VERSION_V1",

@@ -76,8 +76,15 @@ class Camera(Strict):
 
 
 ArucoDictionary = Literal[
-    "DICT_4X4_50", "DICT_4X4_100", "DICT_4X4_250", "DICT_5X5_50", "DICT_5X5_100", "DICT_6X6_50", "DICT_6X6_250",
-    "DICT_ARUCO_ORIGINAL", "DICT_APRILTAG_36h11",
+    "DICT_4X4_50",
+    "DICT_4X4_100",
+    "DICT_4X4_250",
+    "DICT_5X5_50",
+    "DICT_5X5_100",
+    "DICT_6X6_50",
+    "DICT_6X6_250",
+    "DICT_ARUCO_ORIGINAL",
+    "DICT_APRILTAG_36h11",
 ]
 
 
@@ -87,7 +94,9 @@ class Marker(Strict):
     dictionary: ArucoDictionary = Field(description="OpenCV ArUco dictionary name.")
     marker_id: int = Field(ge=0, description="Marker id within the dictionary.")
     size_m: FiniteFloat = Field(gt=0, description="Side length of the black square [m].")
-    T_object_marker: Pose = Field(description="Marker frame (OpenCV: z out of the marker) in the object frame.")
+    T_object_marker: Pose = Field(
+        description="Marker frame (OpenCV: z out of the marker) in the object frame."
+    )
 
 
 class ArucoPerception(Strict):

@@ -31,7 +31,9 @@ def _decode(data: bytes, source: str) -> dict[str, Any]:
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as err:
-        raise SchemaError(f"{source}: not UTF-8 text (byte {err.start}), expected a JSON skill file") from None
+        raise SchemaError(
+            f"{source}: not UTF-8 text (byte {err.start}), expected a JSON skill file"
+        ) from None
     if not text.strip():
         raise SchemaError(f"{source}: empty file, expected a JSON skill file")
     try:

@@ -26,4 +26,3 @@ def skill_json_schema() -> dict[str, Any]:
 def skill_json_schema_text() -> str:
     """The schema as committed: sorted keys, 2-space indent, trailing newline."""
     return json.dumps(skill_json_schema(), indent=2, sort_keys=True) + "\n"
-

@@ -138,8 +138,12 @@ class SkillV1(Strict):
                     )
                 unknown = sorted(set(kf.object_poses) - objects)
                 if unknown:
-                    raise ValueError(f"{where}.object_poses names {unknown}, expected names from {sorted(objects)}")
+                    raise ValueError(
+                        f"{where}.object_poses names {unknown}, expected names from {sorted(objects)}"
+                    )
                 if kf.t_s < previous:
-                    raise ValueError(f"{where}.t_s is {kf.t_s}, earlier than the keyframe before ({previous})")
+                    raise ValueError(
+                        f"{where}.t_s is {kf.t_s}, earlier than the keyframe before ({previous})"
+                    )
                 previous = kf.t_s
         return self

@@ -63,7 +63,9 @@ def _hand_limit_set(skill: Skill) -> Revo2LimitSet:
         return Revo2LimitSet.DESCRIPTION
 
 
-def _hand_reasons(kf: Keyframe, previous: Keyframe | None, limit_set: Revo2LimitSet, options: CheckOptions) -> list[str]:
+def _hand_reasons(
+    kf: Keyframe, previous: Keyframe | None, limit_set: Revo2LimitSet, options: CheckOptions
+) -> list[str]:
     """Hand checks of one keyframe: angle limits, mimic relations, motor range, rate and angle consistency."""
     angles = np.asarray(kf.hand_angles_deg)
     reasons = [f"hand {r}" for r in angles_within_limits(angles, limit_set)] + list(mimic_violations(angles))
@@ -73,12 +75,20 @@ def _hand_reasons(kf: Keyframe, previous: Keyframe | None, limit_set: Revo2Limit
     off = np.abs(np.asarray(kf.motor_commands) - expected)
     if float(off.max()) > options.motor_tolerance:
         j = int(np.argmax(off))
-        reasons.append(f"motor command {j} is {kf.motor_commands[j]}, the hand angles give {int(expected[j])}")
+        reasons.append(
+            f"motor command {j} is {kf.motor_commands[j]}, the hand angles give {int(expected[j])}"
+        )
     return reasons
 
 
-def _solve_arm(kin: ArmKinematics, checker: SelfCollisionChecker, side: str, kf: Keyframe,
-               warm: np.ndarray | None, options: CheckOptions):
+def _solve_arm(
+    kin: ArmKinematics,
+    checker: SelfCollisionChecker,
+    side: str,
+    kf: Keyframe,
+    warm: np.ndarray | None,
+    options: CheckOptions,
+):
     """Solve one keyframe: from its stored solution if it has one, else collision-aware from ``warm``."""
     stored = None
     if kf.ik is not None and tuple(kf.ik.joint_names) == kin.joint_names(side):
@@ -98,13 +108,17 @@ def _solve_arm(kin: ArmKinematics, checker: SelfCollisionChecker, side: str, kf:
             f"rotation error {np.degrees(result.rotation_error_rad):.2f} deg)"
         )
     if kf.ik is not None and stored is None:
-        reasons.append(f"stored IK joints {list(kf.ik.joint_names)} are not this arm's {list(kin.joint_names(side))}")
+        reasons.append(
+            f"stored IK joints {list(kf.ik.joint_names)} are not this arm's {list(kin.joint_names(side))}"
+        )
     if stored is not None:
         if not kin.within_limits(stored, side):
             reasons.append(f"stored IK solution violates joint limits: {_limit_violation(kin, side, stored)}")
         miss = kin.forward(stored, side).distance_to(kf.T_robot_ee.to_se3())
         if miss[0] > 10 * options.ik.position_tolerance_m or miss[1] > 10 * options.ik.rotation_tolerance_rad:
-            reasons.append(f"stored IK solution misses the EE pose by {miss[0] * 1e3:.1f} mm / {np.degrees(miss[1]):.2f} deg")
+            reasons.append(
+                f"stored IK solution misses the EE pose by {miss[0] * 1e3:.1f} mm / {np.degrees(miss[1]):.2f} deg"
+            )
     return result, reasons
 
 
@@ -147,8 +161,10 @@ def _collision_reason(report, options: CheckOptions) -> str | None:
         return f"self-collision between {pairs} (clearance {report.min_clearance_m * 1e3:.1f} mm)"
     if report.min_clearance_m < options.min_clearance_m:
         a, b = report.closest_pair
-        return (f"clearance {report.min_clearance_m * 1e3:.1f} mm between {a}/{b}, "
-                f"expected at least {options.min_clearance_m * 1e3:.1f} mm")
+        return (
+            f"clearance {report.min_clearance_m * 1e3:.1f} mm between {a}/{b}, "
+            f"expected at least {options.min_clearance_m * 1e3:.1f} mm"
+        )
     return None
 
 
@@ -181,23 +197,41 @@ def check_skill(
     results = tuple(_keyframe_result(kin, checker, solved, options, *item) for item in partial)
     paths = _check_paths(kin, checker, solved, options)
     clearances = [r.min_clearance_m for r in results] + [p.min_clearance_m for p in paths]
-    failures = tuple(f"{r.side} arm keyframe {r.index} (t={r.t_s:.2f} s, step {r.step!r}): {reason}"
-                     for r in results for reason in r.reasons)
-    failures += tuple(f"path {p.t_start_s:.2f}-{p.t_end_s:.2f} s: {reason}" for p in paths for reason in p.reasons)
+    failures = tuple(
+        f"{r.side} arm keyframe {r.index} (t={r.t_s:.2f} s, step {r.step!r}): {reason}"
+        for r in results
+        for reason in r.reasons
+    )
+    failures += tuple(
+        f"path {p.t_start_s:.2f}-{p.t_end_s:.2f} s: {reason}" for p in paths for reason in p.reasons
+    )
     return SkillReport(source, skill.task, results, paths, float(min(clearances, default=np.inf)), failures)
 
 
-def _keyframe_result(kin, checker, solved, options, side, k, kf, result, arm_reasons, hand_reasons) -> KeyframeResult:
+def _keyframe_result(
+    kin, checker, solved, options, side, k, kf, result, arm_reasons, hand_reasons
+) -> KeyframeResult:
     report = checker.check(_full_configuration(kf.t_s, kin, solved))
     collision = _collision_reason(report, options)
     reasons = arm_reasons + hand_reasons + ([collision] if collision else [])
-    limits_ok = kin.within_limits(result.q, side) and not any("limit" in r for r in arm_reasons + hand_reasons)
+    limits_ok = kin.within_limits(result.q, side) and not any(
+        "limit" in r for r in arm_reasons + hand_reasons
+    )
     hand_ok = not hand_reasons
     return KeyframeResult(
-        side=side, index=k, t_s=kf.t_s, step=kf.step, reached=result.success,
-        position_error_m=result.position_error_m, rotation_error_rad=result.rotation_error_rad,
-        within_limits=limits_ok, collision_free=collision is None, min_clearance_m=report.min_clearance_m,
-        hand_ok=hand_ok, q_arm=tuple(float(v) for v in result.q), joint_names=kin.joint_names(side),
+        side=side,
+        index=k,
+        t_s=kf.t_s,
+        step=kf.step,
+        reached=result.success,
+        position_error_m=result.position_error_m,
+        rotation_error_rad=result.rotation_error_rad,
+        within_limits=limits_ok,
+        collision_free=collision is None,
+        min_clearance_m=report.min_clearance_m,
+        hand_ok=hand_ok,
+        q_arm=tuple(float(v) for v in result.q),
+        joint_names=kin.joint_names(side),
         reasons=tuple(reasons),
     )
 
@@ -209,8 +243,13 @@ def _check_paths(kin, checker, solved, options) -> tuple[PathResult, ...]:
         q0, q1 = _full_configuration(t0, kin, solved), _full_configuration(t1, kin, solved)
         path = check_path(checker, q0, q1, options.path_step_rad)
         n = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / options.path_step_rad))) + 1
-        reasons = () if path.collision_free else (
-            f"self-collision at {len(path.colliding_at)} of {n} samples (clearance {path.min_clearance_m * 1e3:.1f} mm)",
+        reasons = (
+            ()
+            if path.collision_free
+            else (
+                f"self-collision at {len(path.colliding_at)} of {n} samples "
+                f"(clearance {path.min_clearance_m * 1e3:.1f} mm)",
+            )
         )
         out.append(PathResult(t0, t1, path.collision_free, path.min_clearance_m, n, reasons))
     return tuple(out)

@@ -4,8 +4,8 @@ from pathlib import Path
 import pytest
 
 from praxis_cli.cli.app import main
-from praxis_cli.schema import Pose, dump_skill
 from praxis_cli.geometry import SE3
+from praxis_cli.schema import Pose, dump_skill
 from tests.skill_builder import build_skill
 
 
@@ -53,12 +53,20 @@ def test_unreachable_keyframe_exits_four_and_names_arm_keyframe_and_numbers(skil
 @pytest.mark.parametrize(
     ("edit", "expected"),
     [
-        (lambda d: d["arms"]["right"][0]["motor_commands"].__setitem__(0, 1001), "less than or equal to 1000"),
+        (
+            lambda d: d["arms"]["right"][0]["motor_commands"].__setitem__(0, 1001),
+            "less than or equal to 1000",
+        ),
         (lambda d: d.update(schema_version="praxis.skill/0"), "schema_version is 'praxis.skill/0'"),
-        (lambda d: d["arms"]["right"][1]["T_robot_ee"]["position_m"].__setitem__(0, float("nan")), "position_m"),
+        (
+            lambda d: d["arms"]["right"][1]["T_robot_ee"]["position_m"].__setitem__(0, float("nan")),
+            "position_m",
+        ),
     ],
 )
-def test_schema_invalid_skills_exit_three_with_one_line(skill_path: Path, capsys, edit, expected: str) -> None:
+def test_schema_invalid_skills_exit_three_with_one_line(
+    skill_path: Path, capsys, edit, expected: str
+) -> None:
     _edit(skill_path, edit)
     assert main(["validate", str(skill_path)]) == 3
     err = capsys.readouterr().err
@@ -70,7 +78,9 @@ def test_schema_invalid_skills_exit_three_with_one_line(skill_path: Path, capsys
     ("content", "expected"),
     [(b"\x00\x01\x02binary\xff" * 20, "binary data"), (None, "invalid JSON")],
 )
-def test_unreadable_files_exit_three(tmp_path: Path, skill_bytes: bytes, capsys, content, expected: str) -> None:
+def test_unreadable_files_exit_three(
+    tmp_path: Path, skill_bytes: bytes, capsys, content, expected: str
+) -> None:
     path = tmp_path / "bad.json"
     path.write_bytes(content if content is not None else skill_bytes[: len(skill_bytes) // 3])
     assert main(["validate", str(path)]) == 3
@@ -78,7 +88,9 @@ def test_unreadable_files_exit_three(tmp_path: Path, skill_bytes: bytes, capsys,
     assert expected in err and "Traceback" not in err
 
 
-def test_mixed_files_report_each_and_exit_with_the_input_error(tmp_path: Path, skill_path: Path, capsys) -> None:
+def test_mixed_files_report_each_and_exit_with_the_input_error(
+    tmp_path: Path, skill_path: Path, capsys
+) -> None:
     bad = tmp_path / "bad.json"
     bad.write_text("{}")
     assert main(["validate", "--json", str(skill_path), str(bad)]) == 3

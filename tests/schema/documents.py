@@ -39,16 +39,40 @@ def skill_document() -> dict[str, Any]:
                 "praxis_version": "0.1.0",
                 "settings": {"seed": 0},
             },
-            "robot": {"model": "unitree_g1_29dof_rev_1_0+revo2", "hand_limits": "unitree_retarget", "ee_frame": "{side}_ee"},
+            "robot": {
+                "model": "unitree_g1_29dof_rev_1_0+revo2",
+                "hand_limits": "unitree_retarget",
+                "ee_frame": "{side}_ee",
+            },
             "camera": {
                 "frame_id": "camera_color_optical_frame",
-                "intrinsics": {"width": 640, "height": 480, "fx": 605.0, "fy": 605.0, "cx": 320.0, "cy": 240.0,
-                               "distortion_model": "plumb_bob", "distortion": [0.0] * 5},
+                "intrinsics": {
+                    "width": 640,
+                    "height": 480,
+                    "fx": 605.0,
+                    "fy": 605.0,
+                    "cx": 320.0,
+                    "cy": 240.0,
+                    "distortion_model": "plumb_bob",
+                    "distortion": [0.0] * 5,
+                },
                 "T_robot_camera": IDENTITY,
             },
             "objects": [
-                {"name": "cup", "perception": {"kind": "aruco", "markers": [
-                    {"dictionary": "DICT_4X4_50", "marker_id": 3, "size_m": 0.03, "T_object_marker": IDENTITY}]}},
+                {
+                    "name": "cup",
+                    "perception": {
+                        "kind": "aruco",
+                        "markers": [
+                            {
+                                "dictionary": "DICT_4X4_50",
+                                "marker_id": 3,
+                                "size_m": 0.03,
+                                "T_object_marker": IDENTITY,
+                            }
+                        ],
+                    },
+                },
             ],
             "arms": {"left": [], "right": [keyframe(0.0), keyframe(1.5)]},
         }

@@ -4,6 +4,7 @@ from pathlib import Path
 import pytest
 
 from praxis_cli.errors import ExitCode, SchemaError
+from praxis_cli.geometry import SE3
 from praxis_cli.schema import (
     Pose,
     dump_skill,
@@ -13,7 +14,6 @@ from praxis_cli.schema import (
     skill_json_schema_text,
     supported_versions,
 )
-from praxis_cli.geometry import SE3
 from tests.schema.documents import keyframe, skill_document
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -44,13 +44,19 @@ def test_schema_forbids_extra_fields_and_states_its_dialect() -> None:
 @pytest.mark.parametrize(
     ("mutate", "expected"),
     [
-        (lambda d: d.update(schema_version="praxis.skill/9"), "schema_version is 'praxis.skill/9', expected one of"),
+        (
+            lambda d: d.update(schema_version="praxis.skill/9"),
+            "schema_version is 'praxis.skill/9', expected one of",
+        ),
         (lambda d: d.pop("schema_version"), "schema_version is None"),
         (lambda d: d.update(colour="red"), "colour: Extra inputs are not permitted"),
         (lambda d: d["arms"]["right"][0]["motor_commands"].__setitem__(2, 1001), "motor_commands.2"),
         (lambda d: d["arms"]["right"][0]["motor_commands"].__setitem__(2, 12.5), "motor_commands.2"),
         (lambda d: d["arms"]["right"][0]["hand_angles_deg"].pop(), "hand_angles_deg"),
-        (lambda d: d["arms"]["right"][0]["T_robot_ee"].update(quat_wxyz=[1.0, 1.0, 0.0, 0.0]), "quaternion norm"),
+        (
+            lambda d: d["arms"]["right"][0]["T_robot_ee"].update(quat_wxyz=[1.0, 1.0, 0.0, 0.0]),
+            "quaternion norm",
+        ),
         (lambda d: d["arms"]["right"][0].update(step="fly"), "step is 'fly', expected one of"),
         (lambda d: d["arms"]["right"][0].update(reference_object="mug"), "reference_object is 'mug'"),
         (lambda d: d["arms"]["right"].reverse(), "earlier than the keyframe before"),

@@ -74,11 +74,18 @@ def test_target_five_centimetres_out_of_reach_is_rejected(skill, kin, checker) -
 def test_joint_limit_violation_in_the_stored_solution_is_rejected(skill, kin, checker) -> None:
     q = np.array(skill.arms.right[2].ik.positions_rad)
     q[3] = 2.4  # elbow beyond its 2.0944 rad limit
-    bad = _replace_keyframe(skill, "right", 2, T_robot_ee=Pose.from_se3(kin.forward(q, "right")),
-                            ik=IKSolution(joint_names=list(kin.joint_names("right")), positions_rad=list(q)))
+    bad = _replace_keyframe(
+        skill,
+        "right",
+        2,
+        T_robot_ee=Pose.from_se3(kin.forward(q, "right")),
+        ik=IKSolution(joint_names=list(kin.joint_names("right")), positions_rad=list(q)),
+    )
     report = check_skill(bad, kin=kin, checker=checker)
     assert not report.valid
-    assert any("right arm keyframe 2" in f and "right_elbow_joint is 2.4000 rad" in f for f in report.failures)
+    assert any(
+        "right arm keyframe 2" in f and "right_elbow_joint is 2.4000 rad" in f for f in report.failures
+    )
     assert not report.keyframes[len(skill.arms.left) + 2].within_limits
 
 
@@ -90,15 +97,22 @@ def _colliding_configuration(kin: ArmKinematics, checker: SelfCollisionChecker) 
         q = rng.uniform(lo, hi)
         solved = {"left": [], "right": [_Solved(0.0, q, np.zeros(11))]}
         report = checker.check(_full_configuration(0.0, kin, solved))
-        if not report.collision_free and any("torso" in a + b or "pelvis" in a + b for a, b in report.colliding_pairs):
+        if not report.collision_free and any(
+            "torso" in a + b or "pelvis" in a + b for a, b in report.colliding_pairs
+        ):
             return q
     raise AssertionError(f"no colliding configuration found {rest}")
 
 
 def test_self_colliding_pose_is_rejected(skill, kin, checker) -> None:
     q = _colliding_configuration(kin, checker)
-    bad = _replace_keyframe(skill, "right", 5, T_robot_ee=Pose.from_se3(kin.forward(q, "right")),
-                            ik=IKSolution(joint_names=list(kin.joint_names("right")), positions_rad=list(q)))
+    bad = _replace_keyframe(
+        skill,
+        "right",
+        5,
+        T_robot_ee=Pose.from_se3(kin.forward(q, "right")),
+        ik=IKSolution(joint_names=list(kin.joint_names("right")), positions_rad=list(q)),
+    )
     report = check_skill(bad, kin=kin, checker=checker)
     assert any("right arm keyframe 5" in f and "self-collision between" in f for f in report.failures)
     assert any(f.startswith("path ") for f in report.failures), "the path into the collision collides too"
@@ -115,5 +129,7 @@ def test_motor_command_inconsistent_with_the_hand_angles_is_rejected(skill, kin,
 def test_hand_breaking_its_mimic_relation_is_rejected(skill, kin, checker) -> None:
     angles = list(skill.arms.left[0].hand_angles_deg)
     angles[4] += 15.0  # index distal no longer 1.155 x proximal
-    report = check_skill(_replace_keyframe(skill, "left", 0, hand_angles_deg=angles), kin=kin, checker=checker)
+    report = check_skill(
+        _replace_keyframe(skill, "left", 0, hand_angles_deg=angles), kin=kin, checker=checker
+    )
     assert any("index_distal" in f for f in report.failures)

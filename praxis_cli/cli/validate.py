@@ -45,7 +45,23 @@ def _mm(metres: float) -> str:
     return "inf" if not math.isfinite(metres) else f"{metres * 1e3:.1f}"
 
 
+_COLUMNS = ("arm", "kf", "t [s]", "step", "reach", "pos [mm]", "rot [deg]", "limits", "collision", "clear [mm]", "hand")
+
+
+def _mark(ok: bool) -> str:
+    return "[green]ok[/]" if ok else "[red]FAIL[/]"
+
+
+def _row(kf: dict[str, Any]) -> tuple[str, ...]:
+    return (
+        kf["side"], str(kf["index"]), f"{kf['t_s']:.2f}", kf["step"], _mark(kf["reached"]),
+        f"{kf['position_error_m'] * 1e3:.2f}", f"{math.degrees(kf['rotation_error_rad']):.2f}",
+        _mark(kf["within_limits"]), _mark(kf["collision_free"]), _mm(kf["min_clearance_m"]), _mark(kf["hand_ok"]),
+    )  # fmt: skip
+
+
 def _print_table(doc: dict[str, Any]) -> None:
+    """The human-readable report of one skill, on stderr."""
     from rich.table import Table
 
     console = stderr_console()
@@ -53,35 +69,10 @@ def _print_table(doc: dict[str, Any]) -> None:
         console.print(f"[bold red]INVALID[/] {doc['error']}")
         return
     table = Table(title=f"{doc['source']} ({doc['task']})", title_justify="left")
-    for col in (
-        "arm",
-        "kf",
-        "t [s]",
-        "step",
-        "reach",
-        "pos [mm]",
-        "rot [deg]",
-        "limits",
-        "collision",
-        "clear [mm]",
-        "hand",
-    ):
+    for col in _COLUMNS:
         table.add_column(col, justify="right" if "[" in col or col == "kf" else "left")
-    mark = lambda ok: "[green]ok[/]" if ok else "[red]FAIL[/]"  # noqa: E731
     for kf in doc["keyframes"]:
-        table.add_row(
-            kf["side"],
-            str(kf["index"]),
-            f"{kf['t_s']:.2f}",
-            kf["step"],
-            mark(kf["reached"]),
-            f"{kf['position_error_m'] * 1e3:.2f}",
-            f"{math.degrees(kf['rotation_error_rad']):.2f}",
-            mark(kf["within_limits"]),
-            mark(kf["collision_free"]),
-            _mm(kf["min_clearance_m"]),
-            mark(kf["hand_ok"]),
-        )
+        table.add_row(*_row(kf))
     console.print(table)
     bad_paths = sum(1 for p in doc["paths"] if not p["collision_free"])
     console.print(

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-from scipy.linalg.lapack import dposv
+from eigenpy import LLT
 
 from praxis_cli.errors import InvalidInputError
 from praxis_cli.geometry import SE3, SO3
@@ -168,8 +168,8 @@ def _dls(
     """One damped-least-squares descent from ``q`` (updated in place); returns (q, position err, rotation err, iterations).
 
     The loop is written for small per-call overhead (it runs once per keyframe, and in the 50 Hz loop):
-    squared residuals, an in-place damped diagonal and LAPACK's Cholesky solve (``dposv``) on the 6x6
-    system. The step is ``dq = A^T (A A^T + lambda I)^-1 e`` with ``A = Jlog6(iMd^-1) J_local``.
+    squared residuals, an in-place damped diagonal and Eigen's Cholesky (``eigenpy.LLT``, already loaded
+    with pinocchio) on the 6x6 system. The step is ``dq = A^T (A A^T + lambda I)^-1 e`` with ``A = Jlog6(iMd^-1) J_local``.
     """
     lo, hi = model.lowerPositionLimit, model.upperPositionLimit
     pos_tol2, rot_tol2 = options.position_tolerance_m**2, options.rotation_tolerance_rad**2
@@ -191,7 +191,7 @@ def _dls(
         a = jlog6(iMd.inverse()) @ frame_jacobian(model, data, fid, local)  # (6, n)
         m = a @ a.T
         m.flat[::7] += options.damping + 1e-3 * (pos2 + rot2)
-        dq = a.T @ dposv(m, err)[1]
+        dq = a.T @ LLT(m).solve(err)
         step = max(dq.max(), -dq.min())
         if step > _MAX_STEP_RAD:
             dq *= _MAX_STEP_RAD / step

@@ -12,6 +12,7 @@ import numpy as np
 
 from praxis_cli import backends
 from praxis_cli.runtime.config import RunConfig
+from praxis_cli.runtime.interface import BackendOptions
 from praxis_cli.runtime.result import average_length, format_table
 from praxis_cli.runtime.session import SessionOptions, run_skills, start_pose
 from praxis_cli.schema import load_skill
@@ -32,16 +33,17 @@ def main() -> None:
     rng, layout, results = np.random.default_rng(0), None, []
     for trial in range(a.trials):
         layout = random_layout(task, rng, layout)
-        backend = backends.create_backend(a.backend, task, layout, seed=trial)
-        if hasattr(backend, "start"):
-            backend.start = start_pose(a.start_distance, a.approach, trial)
+        options = BackendOptions(seed=trial, start=start_pose(a.start_distance, a.approach, trial),
+                                 camera=a.perception == "camera")
+        backend = backends.make_backend(a.backend, task, layout, options)
         with backend:
             results.append(run_skills(backend, task, [skill], RunConfig(navigate=a.start_distance > 0),
                                       SessionOptions(perception=a.perception)))
     print(format_table(results))
     sim, wall = sum(r.sim_time_s for r in results), sum(r.wall_time_s for r in results)
     print(f"Avg. Len. {average_length(results):.2f}; real-time factor {sim / wall:.2f}x")
-    med = np.median([r.compute_ms[0] for r in results]); p99 = np.max([r.compute_ms[1] for r in results])
+    med = np.median([r.compute_ms[0] for r in results])
+    p99 = np.max([r.compute_ms[1] for r in results])
     print(f"runtime compute per 50 Hz tick (excl. physics/rendering): median {med:.3f} ms, p99 {p99:.3f} ms")
 
 

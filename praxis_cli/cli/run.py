@@ -30,20 +30,23 @@ def run(
     json_out: Annotated[bool, typer.Option("--json", help="Print the result as JSON on stdout.")] = False,
 ) -> None:
     """Run SKILL files on a backend and print the step-wise result table."""
-    from dataclasses import replace
+    import os
 
+    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+        os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede the first ``import mujoco``
     import numpy as np
 
     from praxis_cli import backends
     from praxis_cli.runtime.config import RunConfig
+    from praxis_cli.runtime.interface import BackendOptions
     from praxis_cli.runtime.result import format_table
-    from praxis_cli.runtime.session import SessionOptions, run_skills, start_pose
+    from praxis_cli.runtime.session import PERCEPTION_NAMES, SessionOptions, run_skills, start_pose
     from praxis_cli.schema import load_skill
     from praxis_cli.tasks import get_task, random_layout
 
     loaded = [load_skill(p) for p in skills]
     task_def = get_task(task or loaded[0].task)
-    for path, skill in zip(skills, loaded):
+    for path, skill in zip(skills, loaded, strict=False):
         if skill.task != task_def.name:
             raise InvalidInputError(f"{path} is a {skill.task} skill, expected one for task {task_def.name}")
     layout = task_def.default_layout() if seed is None else random_layout(task_def, np.random.default_rng(seed))
@@ -51,11 +54,13 @@ def run(
     config = RunConfig(calibrate=not no_calibration, tactile=not no_tactile, mirror=mirror,
                        navigate=start_distance > 0)
     options = SessionOptions(perception=perception, log_path=log)
-    instance = backends.create_backend(backend, task_def, layout, seed=seed or 0)
-    if hasattr(instance, "start"):
-        instance.start = start  # backends that support the navigation protocols (see RUNTIME_INTERFACE.md)
+    if perception not in PERCEPTION_NAMES:
+        raise InvalidInputError(f"perception is {perception!r}, expected one of {', '.join(PERCEPTION_NAMES)}")
+    camera = perception == "camera" or log is not None
+    instance = backends.make_backend(backend, task_def, layout,
+                                     BackendOptions(seed=seed or 0, start=start, camera=camera))
     with instance:
-        result = run_skills(instance, task_def, loaded, replace(config), options)
+        result = run_skills(instance, task_def, loaded, config, options)
     stderr_console().print(format_table([result]))
     if json_out:
         print_json(result.as_dict())

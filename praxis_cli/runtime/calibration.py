@@ -80,7 +80,7 @@ class CalibrationFeature:
 
 
 def calibration_feature(positions_robot: Mapping[str, np.ndarray]) -> CalibrationFeature:
-    """x of the object with the largest |x|; y and z averaged over all objects.
+    """X of the object with the largest |x|; y and z averaged over all objects.
 
     Args:
         positions_robot: Object name -> (3,) position in the robot frame [m]; nonempty.

@@ -26,7 +26,8 @@ class RunConfig:
         nav_settle_s: Standing time after each navigation action before the next decision [s].
         speed: Demonstration speed factor (segment durations >= demo interval / speed).
         rest_s: Minimum duration of the final move to the rest posture [s].
-        ik_accept_m: Accept a best-effort IK solution within this position error [m] (the verifier judges).
+        grasp_settle_s: Longest hold after a demonstrated closure while the fingers close to contact [s].
+        reach_height: Let calibration lower the pelvis until the skill's keyframes are reachable.
         instruction: Language instruction handed to the planner.
         calibration, tactile_config, safety, velocity, region, ik: Stage parameters.
     """
@@ -41,7 +42,8 @@ class RunConfig:
     nav_settle_s: float = 0.2
     speed: float = 1.0
     rest_s: float = 1.5
-    ik_accept_m: float = 0.025
+    grasp_settle_s: float = 1.0
+    reach_height: bool = True
     instruction: str = "walk to the table and stop where the objects are within reach"
     calibration: CalibrationConfig = field(default_factory=CalibrationConfig)
     tactile_config: TactileConfig = field(default_factory=TactileConfig)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -17,6 +18,7 @@ from praxis_cli.geometry import Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.perception.objects.base import ObjectEstimate, ObjectPoseEstimator
 from praxis_cli.runtime.calibration import (
+    CalibrationConfig,
     CalibrationPhase,
     PostureCalibrator,
     calibration_feature,
@@ -28,6 +30,7 @@ from praxis_cli.runtime.log import NullRunLog, RunLog
 from praxis_cli.runtime.loop import ControlLoop, TimedBackend
 from praxis_cli.runtime.manipulation import SkillRunner
 from praxis_cli.runtime.navigation import NavigationView, NavKind, Planner, parse_action, velocity_plan
+from praxis_cli.runtime.reach import reach_drop
 from praxis_cli.runtime.regrounding import mirror_skill
 from praxis_cli.runtime.result import RunResult, StepResult
 from praxis_cli.runtime.safety import CommandLimiter
@@ -35,7 +38,6 @@ from praxis_cli.runtime.schedule import build_schedule
 from praxis_cli.runtime.trajectory import JointLimits, plan_segment
 from praxis_cli.runtime.verifier import Verifier
 from praxis_cli.schema import Skill
-from praxis_cli.verification import rest_arm_posture
 
 
 def task_objects(skills: Sequence[Skill]) -> tuple[str, ...]:
@@ -46,13 +48,19 @@ def task_objects(skills: Sequence[Skill]) -> tuple[str, ...]:
     return tuple(names)
 
 
-def demo_object_height(skill: Skill) -> float | None:
-    """z_ref: mean robot-frame height of the objects at their first appearance in the demonstration [m]."""
-    first: dict[str, float] = {}
+def demo_object_positions(skill: Skill) -> dict[str, np.ndarray]:
+    """Robot-frame position (3,) [m] of every object at its first appearance in the demonstration."""
+    first: dict[str, np.ndarray] = {}
     for kf in sorted([*skill.arms.left, *skill.arms.right], key=lambda kf: kf.t_s):
         for name, pose in kf.object_poses.items():
-            first.setdefault(name, pose.position_m[2])
-    return float(np.mean(list(first.values()))) if first else None
+            first.setdefault(name, np.asarray(pose.position_m, float))
+    return first
+
+
+def demo_object_height(skill: Skill) -> float | None:
+    """z_ref: mean robot-frame height of the objects at their first appearance in the demonstration [m]."""
+    first = demo_object_positions(skill)
+    return float(np.mean([p[2] for p in first.values()])) if first else None
 
 
 class Executor:
@@ -92,6 +100,7 @@ class Executor:
         skills = [mirror_skill(s) for s in skills] if self.config.mirror else list(skills)
         self.log.config(self.config.as_dict())
         obs0 = self.loop.start()
+        self._move_arms(READY_ARM_Q, "ready", "arms to the carry posture")
         objects = task_objects(skills)
         rows: list[StepResult] = []
         aborted = ""
@@ -123,7 +132,8 @@ class Executor:
             return StepResult("navigation", 1, True, duration_s=0.0, detail="skipped (started at the region)")
         self.planner.reset(self.config.instruction)
         settle = int(round(self.config.nav_settle_s / CONTROL_DT_S))
-        for n in range(self.config.max_nav_actions):
+        n = 0
+        for n in range(self.config.max_nav_actions):  # noqa: B007 - n is reported
             estimate = self._nav_estimate()
             seen = self._positions(estimate, objects)
             target = np.mean(list(seen.values()), axis=0) if seen else None
@@ -156,10 +166,7 @@ class Executor:
         t0 = self.loop.t_s
         if not self.config.calibrate:
             return StepResult("calibration", 2, True, detail="skipped (--no-calibration)")
-        z_ref = demo_object_height(skills[0]) if skills else None
-        from dataclasses import replace
-
-        cfg = replace(self.config.calibration, z_ref_m=z_ref) if self.config.calibration.z_ref_m is None else self.config.calibration
+        cfg = self._calibration_config(skills)
         calibrator = PostureCalibrator(cfg, self.loop.obs.base.height_m)
         period = max(1, int(round(1.0 / (cfg.rate_hz * CONTROL_DT_S))))
         command = BaseCommand(0.0, 0.0, 0.0, self.loop.state.height_m)
@@ -183,6 +190,25 @@ class Executor:
                                       detail=f"ready, error x {out.error[0]:+.3f} y {out.error[1]:+.3f} m")
             self.loop.step(base=command)
         return StepResult("calibration", 2, False, duration_s=self.loop.t_s - t0, detail=f"timeout {cfg.timeout_s} s")
+
+    def _calibration_config(self, skills: Sequence[Skill]) -> CalibrationConfig:
+        """The calibration parameters with z_ref from the demonstration, lowered until the keyframes reach."""
+        cfg = self.config.calibration
+        if cfg.z_ref_m is not None or not skills:
+            return cfg
+        z_ref = demo_object_height(skills[0])
+        if z_ref is None:
+            return cfg
+        drop = 0.0
+        if self.config.reach_height:
+            feature = calibration_feature(demo_object_positions(skills[0]))
+            shift = (cfg.x_ref_m - feature.x, cfg.y_ref_m - feature.y)
+            choice = reach_drop(skills[0], self.kin, self.config.ik, shift)
+            drop = choice.drop_m
+            self._event("calibration", f"pelvis {100 * drop:.0f} cm below the demonstrated height: {choice.reached}/"
+                        f"{choice.total} anchored keyframes reachable ({choice.reached_at_zero} without)",
+                        {"drop_m": drop, "reached": choice.reached, "total": choice.total})
+        return replace(cfg, z_ref_m=z_ref + drop)
 
     # --- stage 3 -------------------------------------------------------------------------------------
     def _manipulate(self, skill: Skill) -> tuple[list[StepResult], str]:
@@ -213,17 +239,20 @@ class Executor:
         return rows, outcome.reason if outcome.abort else ""
 
     def _rest(self) -> None:
-        """Return to the rest posture with open hands, within the limits."""
+        """Back to the carry posture with open hands, within the limits."""
+        self._move_arms(READY_ARM_Q, "rest", "returning to the carry posture")
+
+    def _move_arms(self, posture: dict[Side, np.ndarray], stage: str, text: str) -> None:
+        """Both arms to ``posture`` and the hands open, at half the speed limits."""
         st = self.loop.state
-        rest = {s: rest_arm_posture(self.kin, str(s)) for s in Side}
         start = np.concatenate([st.arm[Side.LEFT], st.arm[Side.RIGHT]])
-        end = np.concatenate([rest[Side.LEFT], rest[Side.RIGHT]])
+        end = np.concatenate([posture[Side.LEFT], posture[Side.RIGHT]])
         sc = self.config.safety
         limits = JointLimits(np.full(14, 0.5 * sc.arm_velocity_radps), np.full(14, 0.5 * sc.arm_acceleration_radps2))
         segment = plan_segment(start, end, limits, self.config.rest_s)
         hands0 = {s: st.hands.get(s, np.zeros(6)).copy() for s in Side}
         ticks = int(np.ceil(segment.duration_s / CONTROL_DT_S))
-        self._event("rest", "returning to the rest posture")
+        self._event(stage, text)
         for n in range(1, ticks + 1):
             v = segment.at(n * CONTROL_DT_S)
             s = min(1.0, n / ticks)
@@ -231,4 +260,12 @@ class Executor:
             self.loop.step({Side.LEFT: v[:7], Side.RIGHT: v[7:]}, hands)
 
 
-__all__ = ["Executor", "demo_object_height", "task_objects"]
+READY_ARM_Q = {
+    Side.LEFT: np.array([0.0, 0.25, 0.0, -0.8, 0.0, 0.0, 0.0]),
+    Side.RIGHT: np.array([0.0, -0.25, 0.0, -0.8, 0.0, 0.0, 0.0]),
+}
+"""Carry posture [rad] while walking and calibrating: forearms raised 45 deg, fingertips 0.3 m above the
+pelvis and no further forward than 0.38 m, clear of the table and of objects up to 20 cm tall on it."""
+
+
+__all__ = ["READY_ARM_Q", "Executor", "demo_object_height", "demo_object_positions", "task_objects"]

@@ -1,5 +1,7 @@
-"""The run log: an MCAP file viewable in Foxglove (base and EE transforms, joints, commands, object poses,
-camera frames, tactile forces, verifier decisions, stage events, the resolved configuration).
+"""The run log: an MCAP file viewable in Foxglove.
+
+It holds base and EE transforms, joints, commands, object poses, camera frames (downsampled), tactile forces,
+verifier decisions, stage events and the resolved configuration.
 
 Messages are JSON (``jsonschema`` schemas) written through :class:`~praxis_cli.recording.RecordingWriter`
 with the Foxglove profile. Transforms use Foxglove's ``foxglove.FrameTransforms`` layout (quaternions xyzw at
@@ -31,15 +33,15 @@ _TF_SCHEMA = {
 }
 
 
-class RunLog(Protocol):
+class RunLog(Protocol):  # noqa: D101 - methods documented on McapRunLog
     """What the executor records."""
 
-    def config(self, settings: dict[str, Any]) -> None: ...
-    def tick(self, obs: Observation, sent: Command, estimate: ObjectEstimate) -> None: ...
-    def event(self, t_s: float, stage: str, text: str, data: dict[str, Any] | None = None) -> None: ...
-    def camera(self, frame: CameraFrame) -> None: ...
-    def ee(self, t_s: float, T_robot_ee: dict[Side, SE3]) -> None: ...
-    def close(self) -> None: ...
+    def config(self, settings: dict[str, Any]) -> None: ...  # noqa: D102
+    def tick(self, obs: Observation, sent: Command, estimate: ObjectEstimate) -> None: ...  # noqa: D102
+    def event(self, t_s: float, stage: str, text: str, data: dict[str, Any] | None = None) -> None: ...  # noqa: D102
+    def camera(self, frame: CameraFrame) -> None: ...  # noqa: D102
+    def ee(self, t_s: float, T_robot_ee: dict[Side, SE3]) -> None: ...  # noqa: D102
+    def close(self) -> None: ...  # noqa: D102
 
 
 class NullRunLog:
@@ -47,22 +49,22 @@ class NullRunLog:
 
     camera_period_s = 0.0
 
-    def config(self, settings: dict[str, Any]) -> None:
+    def config(self, settings: dict[str, Any]) -> None:  # noqa: D102
         del settings
 
-    def tick(self, obs: Observation, sent: Command, estimate: ObjectEstimate) -> None:
+    def tick(self, obs: Observation, sent: Command, estimate: ObjectEstimate) -> None:  # noqa: D102
         del obs, sent, estimate
 
-    def event(self, t_s: float, stage: str, text: str, data: dict[str, Any] | None = None) -> None:
+    def event(self, t_s: float, stage: str, text: str, data: dict[str, Any] | None = None) -> None:  # noqa: D102
         del t_s, stage, text, data
 
-    def camera(self, frame: CameraFrame) -> None:
+    def camera(self, frame: CameraFrame) -> None:  # noqa: D102
         del frame
 
-    def ee(self, t_s: float, T_robot_ee: dict[Side, SE3]) -> None:
+    def ee(self, t_s: float, T_robot_ee: dict[Side, SE3]) -> None:  # noqa: D102
         del t_s, T_robot_ee
 
-    def close(self) -> None:
+    def close(self) -> None:  # noqa: D102
         """Nothing to close."""
 
 
@@ -93,12 +95,14 @@ class McapRunLog:
         path: Output ``.mcap`` path.
         camera_period_s: Log a head-camera frame at most this often [s] (0: none).
         tick_every: Log joint states, commands and transforms every n-th tick.
+        camera_stride: Keep every n-th pixel of a logged camera frame in both axes (640x480 -> 320x240).
     """
 
-    def __init__(self, path: Path, camera_period_s: float = 1.0, tick_every: int = 1) -> None:
+    def __init__(self, path: Path, camera_period_s: float = 1.0, tick_every: int = 1, camera_stride: int = 2) -> None:
         from praxis_cli.recording import RecordingWriter
 
         self.camera_period_s, self.tick_every = camera_period_s, max(1, tick_every)
+        self.camera_stride = max(1, camera_stride)
         self._writer = RecordingWriter(path, profile="foxglove", color_format="jpeg", jpeg_quality=80)
         self._writer.__enter__()
         self._count = 0
@@ -107,11 +111,11 @@ class McapRunLog:
               json_schema: dict[str, Any] = _OBJECT_SCHEMA) -> None:
         self._writer.write_json(topic, _ns(t_s), payload, schema, json_schema)
 
-    def config(self, settings: dict[str, Any]) -> None:
+    def config(self, settings: dict[str, Any]) -> None:  # noqa: D102
         """The resolved run configuration (every stage's parameters)."""
         self._json("/praxis/config", 0.0, settings)
 
-    def tick(self, obs: Observation, sent: Command, estimate: ObjectEstimate) -> None:
+    def tick(self, obs: Observation, sent: Command, estimate: ObjectEstimate) -> None:  # noqa: D102
         """Joint states, the sent command, base transform, perceived objects and tactile forces of one tick."""
         self._count += 1
         if (self._count - 1) % self.tick_every:
@@ -135,20 +139,22 @@ class McapRunLog:
                                                    "indentation_m": _vec(r.indentation_m)}
                                           for s, r in obs.tactile.items()})
 
-    def ee(self, t_s: float, T_robot_ee: dict[Side, SE3]) -> None:
+    def ee(self, t_s: float, T_robot_ee: dict[Side, SE3]) -> None:  # noqa: D102
         """EE transforms (measured, from forward kinematics)."""
         tfs = [_transform(t_s, "pelvis", f"{s}_ee", T) for s, T in T_robot_ee.items()]
         self._json("/praxis/tf_ee", t_s, {"transforms": tfs}, "foxglove.FrameTransforms", _TF_SCHEMA)
 
-    def event(self, t_s: float, stage: str, text: str, data: dict[str, Any] | None = None) -> None:
+    def event(self, t_s: float, stage: str, text: str, data: dict[str, Any] | None = None) -> None:  # noqa: D102
         """A stage event (navigation actions, calibration phases, keyframes, verifier decisions, retries)."""
         self._json("/praxis/events", t_s, {"stage": stage, "text": text, "data": data or {}})
 
-    def camera(self, frame: CameraFrame) -> None:
-        """A head-camera frame (JPEG)."""
-        self._writer.write_color(_ns(frame.t_s), frame.color_rgb, frame_id="head_camera")
+    def camera(self, frame: CameraFrame) -> None:  # noqa: D102
+        """A head-camera frame, downsampled by ``camera_stride`` in both axes (JPEG)."""
+        k = self.camera_stride
+        self._writer.write_color(_ns(frame.t_s), np.ascontiguousarray(frame.color_rgb[::k, ::k]),
+                                 frame_id="head_camera")
 
-    def close(self) -> None:
+    def close(self) -> None:  # noqa: D102
         """Finish the file (atomic rename)."""
         self._writer.__exit__(None, None, None)
 

@@ -36,18 +36,23 @@ class TimedBackend:
             self.backend_s += time.perf_counter() - t0
 
     def observe(self) -> Observation:
+        """Timed ``observe``."""
         return self._call(self.inner.observe)
 
     def capture(self) -> CameraFrame:
+        """Timed ``capture``."""
         return self._call(self.inner.capture)
 
     def command(self, command: Command) -> Command:
+        """Timed ``command``."""
         return self._call(self.inner.command, command)
 
     def tick(self) -> float:
+        """Timed ``tick``."""
         return self._call(self.inner.tick)
 
     def object_poses(self):  # noqa: ANN201 - GroundTruth passthrough
+        """Timed ground truth."""
         return self._call(self.inner.object_poses)
 
 
@@ -79,6 +84,7 @@ class ControlLoop:
         self.state = LoopState()
         self._tick_start = time.perf_counter()
         self._backend_at_start = 0.0
+        self._camera_logged_s = float("-inf")
 
     @property
     def obs(self) -> Observation:
@@ -127,7 +133,15 @@ class ControlLoop:
         st.obs = self.backend.observe()
         st.estimate = self.perception.estimate(st.obs.t_s)
         self.log.tick(st.obs, sent, st.estimate)
+        self._log_camera()
         return st.obs
+
+    def _log_camera(self) -> None:
+        """A head-camera frame into the log every ``log.camera_period_s`` (rendering counts as backend time)."""
+        period = getattr(self.log, "camera_period_s", 0.0)
+        if period > 0.0 and self.t_s - self._camera_logged_s >= period - 1e-9:
+            self._camera_logged_s = self.t_s
+            self.log.camera(self.backend.capture())
 
     def _finish_tick(self) -> None:
         st = self.state

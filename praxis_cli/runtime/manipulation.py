@@ -18,12 +18,13 @@ from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
 from praxis_cli.runtime.loop import ControlLoop, arm_q
-from praxis_cli.runtime.regrounding import relative_pose
+from praxis_cli.runtime.regrounding import Anchor, relative_pose
 from praxis_cli.runtime.safety import stale
 from praxis_cli.runtime.schedule import Schedule, interpolate_targets
 from praxis_cli.runtime.tactile import TactileRegulator
 from praxis_cli.runtime.trajectory import JointLimits, plan_segment
 from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier, VerifierQuery
+from praxis_cli.schema import Keyframe
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,10 @@ class AttemptOutcome:
 class _Attempt:
     grounded: dict[tuple[Side, int], SE3] = field(default_factory=dict)
     solved: dict[Side, dict[int, np.ndarray]] = field(default_factory=lambda: {s: {} for s in Side})
+    in_hand: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
+    """Side -> (object, measured ``T_ee_object``) of what that hand holds now (set after its closure)."""
+    knot_ee: dict[Side, SE3] = field(default_factory=dict)
+    """Side -> EE target of the knot being planned (for objects the other hand carries)."""
 
 
 class SkillRunner:
@@ -61,6 +66,8 @@ class SkillRunner:
         acc = np.concatenate([np.full(14, sc.arm_acceleration_radps2), np.full(12, sc.hand_acceleration_ups2)])
         self.limits = JointLimits(vel[:n] * 0.9, acc[:n] * 0.9)
         self.tactile_log: list[tuple[float, Side, bool, float]] = []
+        self._feedforward: dict[Side, np.ndarray] = {}
+        """The last demonstrated (unregulated) hand command per side; holds regulate around it."""
 
     def run(self, schedule: Schedule, height_m: float) -> AttemptOutcome:
         """One attempt from the first knot; the arms blend in from where they are."""
@@ -73,10 +80,12 @@ class SkillRunner:
             targets, why = self._targets(schedule, k, attempt, start)
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
-            motors = {s: schedule.motors(s, k) for s in schedule.sides}
+            motors = {s: grasp_feedforward(schedule.motors(s, k)) for s in schedule.sides}
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
             self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m)
             prev_t = knot.t_s
+            self._settle_grasps(schedule, k, closed, height_m)
+            self._update_holds(schedule, k, attempt)
             decision = self._verify(schedule, k, attempt, closed, height_m)
             self.loop.log.event(self.loop.t_s, "manipulation", f"keyframe {k} ({knot.step}): {decision.verdict.value}",
                                 {"reason": decision.reason})
@@ -87,7 +96,8 @@ class SkillRunner:
     # --- targets -------------------------------------------------------------------------------------
     def _targets(self, schedule: Schedule, k: int, attempt: _Attempt, start: dict[Side, np.ndarray]):  # noqa: ANN202
         out: dict[Side, np.ndarray] = {}
-        for side in Side:
+        attempt.knot_ee = {}
+        for side in sorted(Side, key=lambda s: s not in attempt.in_hand):
             kfs = schedule.keyframes[side]
             if not kfs:
                 out[side] = start[side]
@@ -101,6 +111,7 @@ class SkillRunner:
                 if why:
                     return None, why
             out[side] = interpolate_targets(schedule, side, attempt.solved[side], start[side], k)
+            attempt.knot_ee[side] = self.kin.forward(out[side], str(side))
         return out, ""
 
     def _solve(self, schedule: Schedule, side: Side, i: int, attempt: _Attempt, store: bool) -> str:
@@ -110,17 +121,40 @@ class SkillRunner:
         kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
         T_target = kf.T_robot_ee.to_se3()
         if anchor.object is not None and anchor.T_object_ee is not None:
-            T_object = self._object_pose(side, anchor.object, anchor.anchor_index, i, attempt, store)
+            T_object = self._reference_pose(side, anchor.object, anchor.anchor_index, i, attempt, store)
             if T_object is None:
                 return f"stale perception: {anchor.object} not seen for {self.config.safety.stale_perception_s} s"
-            T_target = T_object @ anchor.T_object_ee
+            T_wrist = T_object @ anchor.T_object_ee
+            candidates = [_through_held_object(kf, anchor, T_object, attempt.in_hand.get(side), T_wrist), T_wrist]
+        else:
+            candidates = [T_target]
         warm = _previous(attempt.solved[side], i)
-        result = self.kin.solve_ik(T_target, str(side), warm if warm is not None else self.loop.state.arm[side],
-                                   self.config.ik)
-        if not result.success and result.position_error_m > self.config.ik_accept_m:
-            return f"{side} keyframe {i} unreachable: IK error {1000 * result.position_error_m:.0f} mm"
+        q0 = warm if warm is not None else self.loop.state.arm[side]
+        results = []
+        for T in candidates[: 1 if candidates[0] is candidates[-1] else 2]:
+            results.append(self.kin.solve_ik(T, str(side), q0, self.config.ik))
+            if results[-1].success:
+                break
+        result = results[-1]
+        if not result.success:
+            first = results[0]
+            return (f"{side} keyframe {i} ({kf.step}) unreachable: IK did not converge, "
+                    f"{1000 * first.position_error_m:.0f} mm / {np.rad2deg(first.rotation_error_rad):.0f} deg off")
         attempt.solved[side][i] = np.array(result.q)
         return ""
+
+    def _reference_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: _Attempt,
+                        store: bool) -> SE3 | None:
+        """The pose a keyframe is re-grounded on.
+
+        Where the other hand will carry ``name`` at this knot, or else the perceived pose (anchored on its last
+        resting pose).
+        """
+        other = side.other
+        held = attempt.in_hand.get(other)
+        if held is not None and held[0] == name and other in attempt.knot_ee:
+            return attempt.knot_ee[other] @ held[1]
+        return self._object_pose(side, name, anchor_index, i, attempt, store)
 
     def _object_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: _Attempt,
                      store: bool) -> SE3 | None:
@@ -159,6 +193,7 @@ class SkillRunner:
             return feedforward
         out = {}
         obs = self.loop.obs
+        self._feedforward.update({s: np.asarray(v, float) for s, v in feedforward.items()})
         for side, ff in feedforward.items():
             reading = obs.tactile.get(side, TactileReading.zero())
             result = self.regulators[side].step(ff, reading, closed.get(side, False), CONTROL_DT_S)
@@ -177,12 +212,48 @@ class SkillRunner:
             if decision.verdict is not Verdict.UNCERTAIN:
                 return decision
             self._hold_regulated(closed, height_m, 5)
-        return Decision(Verdict.SUCCESS, f"advanced after {self.config.max_uncertain} uncertain checks: {decision.reason}")
+        reason = f"advanced after {self.config.max_uncertain} uncertain checks: {decision.reason}"
+        return Decision(Verdict.SUCCESS, reason)
+
+    def _update_holds(self, schedule: Schedule, k: int, attempt: _Attempt) -> None:
+        """Measure what a hand that just closed holds (``T_ee_object`` now); forget it when the hand opens."""
+        for side in schedule.sides:
+            if not schedule.hand_closed_after(side, k):
+                attempt.in_hand.pop(side, None)
+                continue
+            if side in attempt.in_hand:
+                continue
+            name = self._grasped_object(schedule, side, k)
+            estimate = self.loop.fresh_estimate(0.5)
+            if name is not None and name in estimate.poses:
+                T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
+                attempt.in_hand[side] = (name, T_ee.inverse() @ estimate.poses[name])
+                self.loop.log.event(self.loop.t_s, "manipulation", f"{side} hand holds {name}",
+                                    {"T_ee_object_xyz": list(attempt.in_hand[side][1].translation)})
+
+    def _grasped_object(self, schedule: Schedule, side: Side, k: int) -> str | None:
+        """The object a closure at knot ``k`` takes: the reference of ``side``'s latest keyframe."""
+        times = [kf.t_s for kf in schedule.keyframes[side]]
+        before = [i for i, t in enumerate(times) if t <= schedule.knots[k].t_s + 1e-9]
+        return schedule.keyframes[side][before[-1]].reference_object if before else None
+
+    def _settle_grasps(self, schedule: Schedule, k: int, closed: dict[Side, bool], height_m: float) -> None:
+        """After a demonstrated closure, hold still while the fingers close to contact (tactile on only)."""
+        closing = [s for s in schedule.sides if not closed.get(s) and schedule.hand_closed_after(s, k)]
+        if not closing or not self.config.tactile:
+            return
+        now_closed = {**closed, **{s: True for s in closing}}
+        for _ in range(int(round(self.config.grasp_settle_s / CONTROL_DT_S))):
+            self._hold_regulated(now_closed, height_m, 1)
+            if all(self.regulators[s].state.engaged for s in closing):
+                break
+        self._hold_regulated(now_closed, height_m, int(round(0.2 / CONTROL_DT_S)))
 
     def _hold_regulated(self, closed: dict[Side, bool], height_m: float, ticks: int) -> None:
         for _ in range(ticks):
             st = self.loop.state
-            self.loop.step(None, self._hands({s: st.hands[s] for s in st.hands}, closed), BaseCommand(0, 0, 0, height_m))
+            ff = {s: self._feedforward.get(s, st.hands[s]) for s in st.hands}
+            self.loop.step(None, self._hands(ff, closed), BaseCommand(0, 0, 0, height_m))
 
     def _query(self, schedule: Schedule, k: int, attempt: _Attempt, estimate) -> VerifierQuery:  # noqa: ANN001
         obs = self.loop.obs
@@ -196,6 +267,9 @@ class SkillRunner:
             T_demo_object = kf.object_poses.get(anchor.object)
             T_ee_object = (relative_pose(T_demo_object.to_se3(), kf.T_robot_ee.to_se3()).inverse()
                            if T_demo_object is not None else kf.T_object_ee.to_se3().inverse())
+            held = attempt.in_hand.get(side)
+            if held is not None and held[0] == anchor.object:
+                T_ee_object = held[1]  # the grasp the robot achieved, not the human's
             rest = attempt.grounded.get((side, anchor.anchor_index), estimate.poses.get(anchor.object))
             moving = anchor.anchor_index != i
             if rest is None or (moving and not anchor.held):
@@ -203,6 +277,51 @@ class SkillRunner:
             expectations.append(Expectation(side, anchor.object, moving, T_ee_object, rest))
         ages = {n: estimate.age(n, obs.t_s) for n in estimate.poses}
         return VerifierQuery(obs.t_s, schedule.knots[k].step, k, tuple(expectations), T_ee, estimate.poses, ages)
+
+
+def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tuple[str, SE3] | None,
+                         T_target: SE3) -> SE3:
+    """The EE target that puts the held object where the demonstration had it (object-centric replay).
+
+    The Revo2 holds an object elsewhere in the hand than the demonstrating person (deeper along the fingers,
+    at another roll): replaying the wrist's path would carry the object off the demonstrated path by that
+    difference. With the measured grasp ``T_ee_object`` the target becomes
+    ``T̂_reference (T_robot_reference^-1 T_robot_held)_demo T_ee_held^-1``. Without a hold, or when the keyframe
+    does not show the held object, the wrist target stays as re-grounded.
+    """
+    if held is None:
+        return T_target
+    name, T_ee_held = held
+    demo_held, demo_ref = kf.object_poses.get(name), kf.object_poses.get(anchor.object or "")
+    if demo_held is None:
+        return T_target
+    if anchor.object == name:
+        demo_ref = None  # the held object's own keyframes are anchored on its resting pose
+    T_robot_ref = (demo_ref.to_se3() if demo_ref is not None
+                   else kf.T_robot_ee.to_se3() @ anchor.T_object_ee.inverse())
+    return T_reference @ T_robot_ref.inverse() @ demo_held.to_se3() @ T_ee_held.inverse()
+
+
+THUMB_OPPOSITION_UNITS = 1000
+"""ThumbAux (motor 1) command of a shaped or closed hand: the Revo2 thumb fully rotated into opposition [units]."""
+SHAPED_SUM = 1000
+"""A hand whose six demonstrated motor commands sum to at least this is pre-shaped for a grasp or closed [units]
+(the relaxed open hand sums to ~400, a pre-grasp shape to ~1250, a closed grasp to > 1500)."""
+
+
+def grasp_feedforward(motors: np.ndarray) -> np.ndarray:
+    """The demonstrated motor command (6,), with the thumb in full opposition while the hand is shaped or closed.
+
+    A human thumb's carpometacarpal rotation of a pre-grasp, power or pinch grasp (30-60 deg) retargets to a
+    third to two thirds of the Revo2's metacarpal range, which leaves its thumb beside the object instead of
+    against it (in simulation the paper cup slips out below ~900). Rotation toward opposition is what the grasp
+    needs, and it must happen before the hand reaches the object (rotating at the object pushes it away): a
+    shaped or closed hand's thumb rotation goes to its limit; a relaxed open hand keeps the demonstrated value.
+    """
+    out = np.array(motors, dtype=float)
+    if out.sum() >= SHAPED_SUM:
+        out[1] = max(out[1], THUMB_OPPOSITION_UNITS)
+    return out
 
 
 def _neighbours(schedule: Schedule, side: Side, k: int) -> list[int | None]:
@@ -219,4 +338,4 @@ def _previous(solved: dict[int, np.ndarray], i: int) -> np.ndarray | None:
     return solved[max(earlier)] if earlier else None
 
 
-__all__ = ["AttemptOutcome", "SkillRunner"]
+__all__ = ["SHAPED_SUM", "THUMB_OPPOSITION_UNITS", "AttemptOutcome", "SkillRunner", "grasp_feedforward"]

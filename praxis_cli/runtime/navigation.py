@@ -1,4 +1,4 @@
-"""Stage 1: NaVILA text actions, parsed and snapped as NaVILA's evaluation does, executed as NaVILA-Bench does.
+r"""Stage 1: NaVILA text actions, parsed and snapped as NaVILA's evaluation does, executed as NaVILA-Bench does.
 
 Parsing follows NaVILA's official evaluation (``evaluation/vlnce_baselines/navila_trainer.py``, AnjieCheng/NaVILA):
 the first of the case-insensitive patterns ``\\bstop\\b``, ``\\bis move forward\\b``, ``\\bis turn left\\b``,

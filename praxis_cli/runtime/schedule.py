@@ -102,7 +102,7 @@ def interpolate_targets(schedule: Schedule, side: Side, solved: dict[int, np.nda
     if t <= known[0][0]:
         first_t = kfs[0].t_s
         return np.asarray(start if t < first_t else known[0][1], float)
-    for (t0, q0), (t1, q1) in zip(known, known[1:]):
+    for (t0, q0), (t1, q1) in zip(known, known[1:], strict=False):
         if t0 <= t <= t1:
             s = 0.0 if t1 - t0 <= _SAME_TIME_S else (t - t0) / (t1 - t0)
             return (1.0 - s) * q0 + s * q1

@@ -70,8 +70,11 @@ def marker_specs(task: TaskDefinition) -> list[MarkerSpec]:
 
 def make_perception(backend: Backend, task: TaskDefinition, options: SessionOptions,
                     objects: tuple[str, ...]) -> tuple[ObjectPoseEstimator, ObjectPoseEstimator]:
-    """(perception, navigation perception). Camera mode navigates on the oracle (the paper's torso L515 + VLN,
-    not simulated) and calibrates and manipulates on ArUco detections in the head camera."""
+    """(perception, navigation perception).
+
+    Camera mode navigates on the oracle (the paper's torso L515 + VLN,
+    not simulated) and calibrates and manipulates on ArUco detections in the head camera.
+    """
     if options.perception not in PERCEPTION_NAMES:
         raise InvalidInputError(f"perception is {options.perception!r}, expected one of {', '.join(PERCEPTION_NAMES)}")
     truth = getattr(backend, "object_poses", None)

@@ -4,7 +4,12 @@ Per finger i: contact c_i = [f_n,i > tau_n]; the grasp is stable once sum c_i >=
 kappa = mean(Δf_n,i / Δx_n,i) over contacting fingers, the grasp force f* = clip(alpha kappa + beta, f_min,
 f_max), and per finger f*_n,i = max(f*, ||f_t,i|| / (mu_i - delta)) (no slip under Coulomb friction). The
 regulator acts on the hand motor commands after the demonstrated feed-forward closure: an integral law moves
-each contacting finger's motor by k_f (f*_n,i - f_n,i), within a band around the feed-forward command.
+each contacting finger's motor by k_f (f*_n,i - f_n,i), at most ``band_units`` below the feed-forward command.
+
+Closure to contact: a demonstrated closure is a human hand's finger angles, which do not close the Revo2 on the
+object (its fingers are shorter and stiffer: the paper cup needs about 1000 where the human angles give 680).
+While the grasp is held, a finger without contact keeps closing at ``seek_units_per_s`` until it touches
+(up to 1000), so the feed-forward is only where the closure starts.
 """
 
 from __future__ import annotations
@@ -34,7 +39,8 @@ class TactileConfig:
         mu: (5,) friction coefficient per finger.
         delta: Friction safety margin (0 < delta < mu).
         gain_units_per_n_s: Integral gain from force error to motor command [units / (N s)].
-        band_units: Largest deviation from the feed-forward motor command [units].
+        band_units: Largest opening below the feed-forward motor command [units].
+        seek_units_per_s: Closing speed of a finger without contact while the grasp is held [units/s].
         min_indentation_change_m: Smallest Δx used in a stiffness sample [m].
     """
 
@@ -42,12 +48,13 @@ class TactileConfig:
     min_contacts: int = 2
     alpha: float = 2e-3
     beta: float = 1.0
-    f_min: float = 1.0
+    f_min: float = 3.0
     f_max: float = 8.0
     mu: tuple[float, ...] = (0.8, 0.8, 0.8, 0.8, 0.8)
     delta: float = 0.2
     gain_units_per_n_s: float = 60.0
-    band_units: float = 250.0
+    band_units: float = 100.0
+    seek_units_per_s: float = 800.0
     min_indentation_change_m: float = 1e-5
 
     def as_dict(self) -> dict[str, object]:
@@ -66,7 +73,7 @@ def stable(c: np.ndarray, min_contacts: int) -> bool:
 
 
 def stiffness(df_n: np.ndarray, dx_n: np.ndarray, c: np.ndarray, min_dx: float = 1e-5) -> float | None:
-    """kappa = mean(Δf_n,i / Δx_n,i) over contacting fingers with a usable Δx [N/m]; None if none has one."""
+    """Kappa = mean(Δf_n,i / Δx_n,i) over contacting fingers with a usable Δx [N/m]; None if none has one."""
     df, dx = np.asarray(df_n, float), np.asarray(dx_n, float)
     usable = c & (np.abs(dx) >= min_dx)
     if not usable.any():
@@ -146,16 +153,25 @@ class TactileRegulator:
             return TactileOutput(_motors(ff), False, c, 0.0, np.zeros(5), None)
         self._update_stiffness(reading, c)
         st.previous = reading
+        seek = np.zeros(6)
+        for finger, motor in enumerate(FINGER_MOTOR):
+            seek[motor] = 0.0 if c[finger] else c_cfg.seek_units_per_s * dt
         if not stable(c, c_cfg.min_contacts):
+            self._offset(ff, seek)
             return TactileOutput(_motors(ff + st.offset_units), False, c, 0.0, np.zeros(5), st.kappa)
         st.engaged = True
         f_star = grasp_force(st.kappa if st.kappa is not None else 0.0, c_cfg)
         targets = finger_targets(f_star, reading.tangential_force_n, c_cfg)
         error = np.where(c, targets - reading.normal_force_n, 0.0)
         for finger, motor in enumerate(FINGER_MOTOR):
-            st.offset_units[motor] += c_cfg.gain_units_per_n_s * error[finger] * dt
-        st.offset_units = np.clip(st.offset_units, -c_cfg.band_units, c_cfg.band_units)
+            seek[motor] += c_cfg.gain_units_per_n_s * error[finger] * dt
+        self._offset(ff, seek)
         return TactileOutput(_motors(ff + st.offset_units), True, c, f_star, targets, st.kappa)
+
+    def _offset(self, feedforward: np.ndarray, change: np.ndarray) -> None:
+        """Add ``change`` (6,) to the offset, kept between -band and full closure."""
+        st = self.state
+        st.offset_units = np.clip(st.offset_units + change, -self.config.band_units, 1000.0 - feedforward)
 
     def _update_stiffness(self, reading: TactileReading, c: np.ndarray) -> None:
         prev = self.state.previous

@@ -13,7 +13,18 @@ from praxis_cli.kinematics import ArmKinematics, motors_from_angles
 from praxis_cli.robots import arm_joint_names
 from praxis_cli.runtime.interface import StartPose, TactileReading
 from praxis_cli.schema import (
-    Arms, ArucoPerception, Camera, Intrinsics, Keyframe, Marker, Pose, Provenance, Robot, SkillObject, SkillV1, Step,
+    Arms,
+    ArucoPerception,
+    Camera,
+    Intrinsics,
+    Keyframe,
+    Marker,
+    Pose,
+    Provenance,
+    Robot,
+    SkillObject,
+    SkillV1,
+    Step,
 )
 from praxis_cli.tasks import demo_script, get_task, object_poses_at
 
@@ -49,7 +60,7 @@ class GraspingFake(FakeBackend):
         for side in Side:
             q = np.array([self._q[n] for n in arm_joint_names(str(side))])
             T_world_ee = T_world_pelvis @ self.kin.forward(q, str(side))
-            closed = float(np.sum(motors[side])) >= 1500
+            closed = float(np.mean(np.asarray(motors[side])[[0, 2, 3, 4, 5]])) >= 400  # flexion, not thumb rotation
             held = [n for n, (s, _) in self.attached.items() if s == side]
             if not closed:
                 for n in held:
@@ -96,13 +107,10 @@ def task_skill(task_name: str, layout=None) -> SkillV1:  # noqa: ANN001
     script = demo_script(task, layout)
     objects = [o.name for o in task.objects]
     arms: dict[str, list[Keyframe]] = {}
-    kin = ArmKinematics()
     for side, waypoints in script.hands.items():
-        kfs, q = [], None
+        kfs = []
         for w in waypoints:
-            result = kin.solve_ik(w.T_robot_wrist, str(side), q)
-            q = result.q
-            T_ee = kin.forward(q, str(side))  # repaired to the reachable pose, as compile's verification does
+            T_ee = w.T_robot_wrist  # {side}_ee is the human wrist frame (CONVENTIONS); reach is the runtime's
             step = next((name for t0, t1, name in script.steps if t0 - 1e-9 <= w.t_s <= t1 + 1e-9), script.steps[0][2])
             poses = {n: T for n, T in object_poses_at(script, layout, w.t_s).items() if n in objects}
             ref = _reference(poses, T_ee, w.holding)

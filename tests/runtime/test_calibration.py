@@ -1,8 +1,7 @@
 import numpy as np
 import pytest
 
-from praxis_cli.runtime.calibration import (CalibrationConfig, CalibrationPhase, PostureCalibrator,
-                                            calibration_feature)
+from praxis_cli.runtime.calibration import CalibrationConfig, CalibrationPhase, PostureCalibrator, calibration_feature
 
 
 def test_feature_uses_largest_abs_x_and_means():

@@ -9,8 +9,7 @@ from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.executor import Executor
 from praxis_cli.runtime.interface import StartPose
 from praxis_cli.runtime.navigation import TargetSeekingPlanner
-from praxis_cli.runtime.verifier import (AlwaysSucceeds, Decision, Expectation, GeometricVerifier, Verdict,
-                                         VerifierQuery)
+from praxis_cli.runtime.verifier import AlwaysSucceeds, Decision, Expectation, GeometricVerifier, Verdict, VerifierQuery
 from praxis_cli.tasks import get_task
 from tests.runtime.fakes import GraspingFake, task_skill
 
@@ -68,12 +67,48 @@ def test_no_calibration_changes_behaviour():
     assert not any(e[1] == "calibration" for e in off.events) and "skipped" in off.steps[1].detail
 
 
+class RecordingFake(GraspingFake):
+    """GraspingFake that keeps every hand command it was sent."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.hand_commands = []
+
+    def command(self, command):
+        self.hand_commands.append({s: np.array(m) for s, m in command.hand_motors.items()})
+        return super().command(command)
+
+
+def _hand_commands(tactile):
+    task = get_task("hand_over")
+    backend = RecordingFake(task.default_layout().poses)
+    backend.connect()
+    perception = OracleEstimator(backend.object_poses, EXACT)
+    config = RunConfig(navigate=False, tactile=tactile)
+    result = Executor(backend, perception, TargetSeekingPlanner(), AlwaysSucceeds(), config).run([task_skill("hand_over")])
+    return result, np.array([c[Side.RIGHT] for c in backend.hand_commands if Side.RIGHT in c])
+
+
 def test_no_tactile_changes_hand_commands():
-    def hands(tactile):
-        backend_motors = []
-        result, backend = _run(AlwaysSucceeds(), RunConfig(navigate=False, calibrate=False, tactile=tactile))
-        return np.array([backend._q[n] for n in sorted(backend._q) if "right_index" in n])
-    assert not np.allclose(hands(True), hands(False))
+    on, with_tactile = _hand_commands(True)
+    off, without = _hand_commands(False)
+    assert with_tactile.shape != without.shape or not np.array_equal(with_tactile, without)
+    # tactile closure drives the fingers past the demonstrated (human) closure until they touch
+    assert with_tactile[:, 2].max() > without[:, 2].max()
+
+
+def test_unreachable_keyframe_is_a_failure_with_its_reason():
+    """Without calibration the pelvis stays at the demonstrated height, where the table-top grasps are out of reach."""
+    result, _ = _run(AlwaysSucceeds(), RunConfig(navigate=False, calibrate=False, max_retries=0))
+    failed = [s for s in result.steps if s.stage == 3 and not s.success and s.detail]
+    assert failed and "IK did not converge" in failed[0].detail
+
+
+def test_calibration_lowers_the_pelvis_until_the_keyframes_reach():
+    result, backend = _run(AlwaysSucceeds(), RunConfig(navigate=False))
+    reach = [e for e in result.events if e[1] == "calibration" and "below the demonstrated height" in e[2]]
+    assert reach and backend.observe().base.height_m < 0.78
+    assert all(s.success for s in result.steps), result.steps
 
 
 def test_geometric_verifier_decisions():

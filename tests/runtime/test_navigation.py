@@ -1,10 +1,18 @@
 import math
 
+import numpy as np
 import pytest
 
-from praxis_cli.runtime.navigation import NavKind, StoppingRegion, TargetSeekingPlanner, NavigationView, parse_action, snap, velocity_plan
 from praxis_cli.geometry import SE3
-import numpy as np
+from praxis_cli.runtime.navigation import (
+    NavigationView,
+    NavKind,
+    StoppingRegion,
+    TargetSeekingPlanner,
+    parse_action,
+    snap,
+    velocity_plan,
+)
 
 
 @pytest.mark.parametrize("text,kind,amount,steps", [

@@ -1,5 +1,6 @@
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from praxis_cli.geometry import SE3, SO3
 from praxis_cli.runtime.regrounding import mirror_skill, reground, relative_pose
@@ -28,6 +29,6 @@ def test_mirror_twice_is_identity_and_swaps_hands():
     y = once.arms.left[0].T_robot_ee.position_m[1]
     assert y == -skill.arms.right[0].T_robot_ee.position_m[1]
     twice = mirror_skill(once)
-    for a, b in zip(twice.arms.right, skill.arms.right):
+    for a, b in zip(twice.arms.right, skill.arms.right, strict=False):
         assert np.allclose(a.T_robot_ee.to_se3().as_matrix(), b.T_robot_ee.to_se3().as_matrix(), atol=1e-9)
         assert np.allclose(a.ik.positions_rad, b.ik.positions_rad) and a.ik.joint_names == b.ik.joint_names

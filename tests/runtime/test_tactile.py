@@ -2,8 +2,15 @@ import numpy as np
 import pytest
 
 from praxis_cli.runtime.interface import TactileReading
-from praxis_cli.runtime.tactile import (TactileConfig, TactileRegulator, contacts, finger_targets, grasp_force,
-                                        stable, stiffness)
+from praxis_cli.runtime.tactile import (
+    TactileConfig,
+    TactileRegulator,
+    contacts,
+    finger_targets,
+    grasp_force,
+    stable,
+    stiffness,
+)
 
 
 def test_formulas():
@@ -28,7 +35,16 @@ def test_regulator_squeezes_until_target_and_resets_on_open():
     assert not opened.engaged and opened.motors.tolist() == [700] * 6
 
 
-def test_no_contact_no_change():
-    reg = TactileRegulator()
+def test_fingers_without_contact_close_until_they_touch():
+    reg = TactileRegulator(TactileConfig(seek_units_per_s=800.0))
     out = reg.step(np.full(6, 300.0), TactileReading.zero(), closed=True, dt=0.02)
+    assert not out.engaged and out.motors.tolist() == [316, 300, 316, 316, 316, 316]  # thumb aux untouched
+    for _ in range(100):
+        out = reg.step(np.full(6, 300.0), TactileReading.zero(), closed=True, dt=0.02)
+    assert out.motors[[0, 2, 3, 4, 5]].tolist() == [1000] * 5
+
+
+def test_open_hand_is_not_regulated():
+    reg = TactileRegulator()
+    out = reg.step(np.full(6, 300.0), TactileReading.zero(), closed=False, dt=0.02)
     assert not out.engaged and out.motors.tolist() == [300] * 6

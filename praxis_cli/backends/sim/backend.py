@@ -96,6 +96,10 @@ class MujocoSimBackend:
         self._hand_targets = {s: np.zeros(6) for s in Side}  # actuated joint targets [rad]
         self._targets = {name: 0.0 for name in self._index.actuator}  # actuator name -> target [rad]
         self._targets.update(standing_leg_posture(self._wbc.state().height_m))
+        for side in Side:
+            for name, value in zip(arm_joints(side), self.options.initial_arm_q(side), strict=True):
+                self._targets[name] = value
+                self.data.qpos[self._index.qpos[name]] = value
         self.data.ctrl[:] = [self._targets[n] for n in self._index.actuator_names]
         mujoco.mj_forward(self.model, self.data)
 

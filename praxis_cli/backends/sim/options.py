@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 from praxis_cli.backends.wbc import KinematicBaseController, KinematicBaseOptions, WholeBodyController
 from praxis_cli.errors import InvalidInputError
+from praxis_cli.geometry import Side
 from praxis_cli.recording import Intrinsics
 
 D435I_COLOR_640x480 = Intrinsics(width=640, height=480, fx=605.0, fy=605.0, cx=320.0, cy=240.0)
@@ -34,6 +35,9 @@ class SimOptions:
         shadows: Render shadows and reflections (about 3x slower on CPU renderers).
         depth_range_m: (min, max) valid depth [m]; outside it depth reads 0 (the D435i's min-Z and range).
         physics_timestep_s: MuJoCo time step [s]; a 50 Hz tick is ``round(0.02 / timestep)`` steps.
+        initial_left_arm_q: Left arm posture at reset [rad] (the right one mirrored): forearms raised 45 deg,
+            so that no hand starts inside an object on the table (at zero the fingertips reach 0.42 m forward,
+            into Pour Water's bottle).
     """
 
     intrinsics: Intrinsics = D435I_COLOR_640x480
@@ -44,6 +48,12 @@ class SimOptions:
     shadows: bool = False
     depth_range_m: tuple[float, float] = (0.1, 6.0)
     physics_timestep_s: float = 0.002
+    initial_left_arm_q: tuple[float, ...] = (0.0, 0.25, 0.0, -0.8, 0.0, 0.0, 0.0)
+
+    def initial_arm_q(self, side: Side) -> tuple[float, ...]:
+        """The arm posture at reset [rad]: ``initial_left_arm_q``, mirrored (roll, yaw negated) for the right."""
+        q = self.initial_left_arm_q
+        return q if side is Side.LEFT else tuple(v * m for v, m in zip(q, (1, -1, -1, 1, -1, 1, -1), strict=True))
 
     def __post_init__(self) -> None:
         if not 0.0 < self.physics_timestep_s <= 0.01:

@@ -1,0 +1,97 @@
+"""Choosing the manipulation height: the pelvis drop at which the skill's keyframes are reachable.
+
+A demonstration is recorded at a person's height; the G1's arms are shorter and its pelvis stands at
+0.793 m, so keyframes near a table top can lie out of reach at the demonstrated height (praxis's human
+grasps at 0.74 m tables miss by 3-5 cm). Posture calibration can lower the pelvis (HOMIE's height command):
+every keyframe re-grounded on an object then rises in the robot frame by the drop. :func:`reach_drop` tries
+drops in ``step_m`` increments and returns the smallest one at which every object-anchored keyframe solves
+its IK (or the one with the most solved, ties to the smaller drop), plus a margin. Keyframes without a
+reference object are robot-frame poses and do not move. The objects are also shifted in x, y to where calibration will put them
+(the feature at (x_ref, y_ref)), so the check sees the geometry the robot will actually have.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from praxis_cli.geometry import SE3, Side
+from praxis_cli.kinematics import ArmKinematics, IKOptions
+from praxis_cli.schema import Keyframe, Skill
+
+
+@dataclass(frozen=True)
+class ReachChoice:
+    """The chosen drop and how many anchored keyframes it reaches.
+
+    Attributes:
+        drop_m: How far to lower the pelvis below the demonstrated height [m] (>= 0).
+        reached: Anchored keyframes whose IK converges at that drop.
+        total: Anchored keyframes checked.
+        reached_at_zero: ... at no drop.
+    """
+
+    drop_m: float
+    reached: int
+    total: int
+    reached_at_zero: int
+
+
+def _anchored(skill: Skill) -> list[tuple[Side, Keyframe]]:
+    out = []
+    for side, kfs in ((Side.LEFT, skill.arms.left), (Side.RIGHT, skill.arms.right)):
+        out += [(side, kf) for kf in kfs if kf.reference_object is not None and kf.T_object_ee is not None]
+    return out
+
+
+def _reached(kin: ArmKinematics, keyframes: list[tuple[Side, Keyframe]], shift: np.ndarray,
+             options: IKOptions) -> int:
+    """How many keyframes converge with their poses moved by ``shift`` (3,) [m], warm-started per arm."""
+    count, warm = 0, {s: None for s in Side}
+    for side, kf in keyframes:
+        T = kf.T_robot_ee.to_se3()
+        target = SE3.from_rotation_translation(T.rotation, T.translation + shift)
+        result = kin.solve_ik(target, str(side), warm[side], options)
+        if result.success:
+            warm[side] = np.array(result.q)
+            count += 1
+    return count
+
+
+def reach_drop(skill: Skill, kin: ArmKinematics, options: IKOptions, planar_shift_m: Sequence[float] = (0.0, 0.0),
+               max_drop_m: float = 0.19, step_m: float = 0.02, margin_m: float = 0.04) -> ReachChoice:
+    """The smallest pelvis drop at which every object-anchored keyframe is reachable (see the module docstring).
+
+    Args:
+        skill: The skill.
+        kin: Arm kinematics.
+        options: IK settings (the run's own, so that the check and the execution agree).
+        planar_shift_m: (dx, dy) the calibration will move the objects by in the robot frame [m].
+        max_drop_m: Largest drop allowed (0.793 m standing down to HOMIE's 0.60 m) [m].
+        step_m: Spacing of the candidate drops [m].
+        margin_m: Extra drop beyond the smallest reaching one (within ``max_drop_m``), so that no keyframe sits
+            at the edge of the workspace where the wrist runs into its limits [m].
+    """
+    keyframes = _anchored(skill)
+    dx, dy = (float(v) for v in planar_shift_m)
+    drops = np.arange(0.0, max_drop_m + 1e-9, step_m)
+    best: tuple[int, float] | None = None
+    at_zero = 0
+    for drop in drops:
+        n = _reached(kin, keyframes, np.array([dx, dy, drop]), options)
+        at_zero = n if drop == 0.0 else at_zero
+        if best is None or n > best[0]:
+            best = (n, float(drop))
+        if n == len(keyframes):
+            break
+    assert best is not None
+    drop = min(best[1] + margin_m, max_drop_m) if best[0] == len(keyframes) else best[1]
+    reached = _reached(kin, keyframes, np.array([dx, dy, drop]), options) if drop != best[1] else best[0]
+    if reached < best[0]:
+        drop, reached = best[1], best[0]
+    return ReachChoice(drop, reached, len(keyframes), at_zero)
+
+
+__all__ = ["ReachChoice", "reach_drop"]

@@ -1,0 +1,63 @@
+"""The runtime on the MuJoCo simulator backend with oracle perception (issue 5 §5), and the run log."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+
+from praxis_cli import backends
+from praxis_cli.runtime.config import RunConfig
+from praxis_cli.runtime.interface import BackendOptions, StartPose
+from praxis_cli.runtime.session import SessionOptions, run_skills
+from praxis_cli.tasks import get_task, random_layout
+from tests.runtime.fakes import GraspingFake, task_skill
+
+
+def _sim_run(task_name, config, start=StartPose(), seed=None, **session):
+    task = get_task(task_name)
+    layout = task.default_layout() if seed is None else random_layout(task, np.random.default_rng(seed))
+    backend = backends.make_backend("sim", task, layout, BackendOptions(seed=seed or 0, start=start))
+    with backend:
+        return run_skills(backend, task, [task_skill(task_name, layout)], config, SessionOptions(**session))
+
+
+def test_sim_walks_3m_calibrates_and_lowers_the_pelvis_for_reach():
+    """Short default-suite sim run: navigation from 3 m and calibration, then the first skill attempt."""
+    result = _sim_run("hand_over", RunConfig(max_retries=0), StartPose(3.0))
+    assert result.steps[0].success and result.steps[1].success, result.steps[:2]
+    assert any("below the demonstrated height" in e[2] for e in result.events)
+
+
+def test_sim_without_calibration_fails_with_an_unreachable_keyframe():
+    result = _sim_run("hand_over", RunConfig(navigate=False, calibrate=False, max_retries=0))
+    assert not result.success
+    assert any("IK did not converge" in s.detail for s in result.steps)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(reason="the Revo2 grasp of the paper cup slips during the lift (docs/RUNTIME.md, Known gaps)")
+@pytest.mark.parametrize("task_name", ["hand_over", "pour_water"])
+@pytest.mark.parametrize("seed", [None, 7])
+def test_task_completes_every_step_in_simulation(task_name, seed):
+    result = _sim_run(task_name, RunConfig(), StartPose(3.0), seed=seed)
+    assert result.success, result.steps
+
+
+def test_run_log_holds_every_topic(tmp_path):
+    task = get_task("hand_over")
+    backend = GraspingFake(task.default_layout().poses)
+    backend.connect()
+    path = tmp_path / "run.mcap"
+    run_skills(backend, task, [task_skill("hand_over")], RunConfig(navigate=False, max_retries=0),
+               SessionOptions(log_path=path, log_camera_period_s=0.5))
+    with path.open("rb") as f:
+        reader = make_reader(f)
+        counts: dict[str, int] = {}
+        for _, channel, _ in reader.iter_messages():
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    for topic in ("/praxis/config", "/praxis/joint_states", "/praxis/command", "/praxis/tf", "/praxis/tf_ee",
+                  "/praxis/tactile", "/praxis/events"):
+        assert counts.get(topic, 0) > 0, (topic, counts)
+    images = [t for t in counts if "image" in t or "color" in t]
+    assert images and counts[images[0]] >= 5, counts

@@ -46,10 +46,12 @@ def compile_cmd(
     task: Annotated[str, typer.Option("--task", help="Task name, e.g. hand_over.", show_default=False)],
     out: Annotated[Path, typer.Option("--out", help="Skill file to write (JSON).", show_default=False)],
     report_dir: _Path = None,
-    extrinsic: Annotated[Path | None, typer.Option("--extrinsic", help="Camera mount JSON (docs/RECORDINGS.md).")] = None,
+    extrinsic: Annotated[Path | None, typer.Option("--extrinsic", help="Camera mount JSON (docs/RECORDINGS.md).")] = (
+        None
+    ),
     intrinsics: Annotated[Path | None, typer.Option("--intrinsics", help="Colour intrinsics JSON.")] = None,
     hand_model: Annotated[Path | None, typer.Option("--hand-model", help="MediaPipe hand model file.")] = None,
-    hand_track_topic: Annotated[str | None, typer.Option("--hand-track-topic", help="Recorded hand-track topic.")] = None,
+    hand_track_topic: Annotated[str | None, typer.Option("--hand-track-topic", help="Recorded hand track.")] = None,
     strict: Annotated[bool, typer.Option("--strict", help="Any dropped keyframe is an error (exit 4).")] = False,
     seed: Annotated[int, typer.Option("--seed", help="Seed of every random choice.")] = 0,
     json_output: Annotated[bool, typer.Option("--json", help="Print a JSON summary on stdout.")] = False,

@@ -10,13 +10,14 @@ import numpy as np
 
 from praxis_cli.compile import events as ev
 from praxis_cli.compile import objects as obj
-from praxis_cli.compile import retarget, steps
-from praxis_cli.compile.keyframes import KeyframeSelection, select_keyframes
+from praxis_cli.compile import retarget, se3_batch, steps
+from praxis_cli.compile.keyframes import KeyframeSelection, select_keyframes, smoothed_magnitude
 from praxis_cli.compile.options import CompileOptions
 from praxis_cli.compile.robot_frame import ArmTrajectory, ee_poses, palm_points
+from praxis_cli.compile.signals import gaussian_smooth
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.perception.objects import ObjectObservations
-from praxis_cli.robots.revo2 import REVO2_MOTOR_JOINTS, REVO2_JOINT_NAMES
+from praxis_cli.robots.revo2 import REVO2_JOINT_NAMES, REVO2_MOTOR_JOINTS
 from praxis_cli.schema import Keyframe, Pose
 
 _CONTROLLED = [REVO2_JOINT_NAMES.index(n) for n in REVO2_MOTOR_JOINTS]
@@ -24,11 +25,19 @@ _CONTROLLED = [REVO2_JOINT_NAMES.index(n) for n in REVO2_MOTOR_JOINTS]
 
 @dataclass(frozen=True)
 class ArmResult:
-    """One arm after keyframe selection: its trajectory, the selection and the closure signal."""
+    """One arm after keyframe selection.
+
+    Attributes:
+        trajectory: The arm's samples.
+        selection: Its keyframes and motion signals.
+        closure: (N,) mean closure 0..1.
+        stretches: (start, end, change) sample indices of every closure change (mean or one joint).
+    """
 
     trajectory: ArmTrajectory
     selection: KeyframeSelection
     closure: np.ndarray
+    stretches: tuple[tuple[int, int, float], ...] = ()
 
 
 def arm_trajectory(track: Any, T_robot_camera: np.ndarray, options: CompileOptions) -> ArmTrajectory:
@@ -44,23 +53,37 @@ def arm_trajectory(track: Any, T_robot_camera: np.ndarray, options: CompileOptio
 
 def arm_keyframes(traj: ArmTrajectory, points: Mapping[str, np.ndarray], options: CompileOptions) -> ArmResult:
     """Interaction events and keyframes of one arm."""
-    closure = ev.closure_signal(traj.angles_deg[:, _CONTROLLED], retarget.h_max_deg(options.hand_limits))
+    normalised = np.clip(traj.angles_deg[:, _CONTROLLED] / retarget.h_max_deg(options.hand_limits), 0.0, 1.0)
+    closure = normalised.mean(axis=1)
+    grasps = ev.closure_changes(closure, traj.t_s, options.events)
+    presses = ev.joint_changes(normalised, traj.t_s, options.events, grasps)
     palm = palm_points(traj.T_robot_ee, ev.PALM_IN_HAND_M)
-    interactions = ev.closure_events(closure, traj.t_s, palm, points, options.events)
-    from praxis_cli.compile.keyframes import smoothed_magnitude
-
+    interactions = ev.closure_events(grasps, palm, points, options.events)
+    interactions += [ev.Event(i, "closure_change") for a, b, _ in presses for i in (a, b)]
     _, smooth = smoothed_magnitude(traj.T_robot_ee, traj.t_s, options.keyframes)
     interactions += ev.motion_events(smooth, options.events)
     selection = select_keyframes(traj.T_robot_ee, traj.t_s, interactions, options.keyframes, traj.motors)
-    return ArmResult(traj, selection, closure)
+    return ArmResult(traj, selection, closure, tuple(sorted([*grasps, *presses])))
 
 
-def step_starts(task: Any, arms: Mapping[str, ArmResult], t_end_s: float) -> tuple[float, ...]:
+def _activity(arm: ArmResult, options: CompileOptions) -> steps.ArmActivity:
+    traj = arm.trajectory
+    angular = np.zeros(len(traj))
+    if len(traj) > 1:
+        w = np.linalg.norm(se3_batch.body_twists(traj.T_robot_ee, traj.t_s)[:, 3:], axis=1)
+        angular = gaussian_smooth(np.concatenate([w[:1], w]), traj.t_s, options.keyframes.smoothing_s)
+    t = traj.t_s
+    stretches = tuple((float(t[a]), float(t[b]), c) for a, b, c in arm.stretches)
+    return steps.ArmActivity(t, arm.selection.magnitude_smooth, angular, stretches)
+
+
+def step_starts(task: Any, arms: Mapping[str, ArmResult], t_end_s: float, options: CompileOptions) -> tuple[float, ...]:
     """Start times [s] of steps 2..n from every keyframe of both arms."""
     kfs = [steps.StepKeyframe(side, float(a.trajectory.t_s[e.index]), e.kind)
            for side, a in arms.items() for e in a.selection.events]
-    activity = {side: steps.ArmActivity(a.trajectory.t_s, a.selection.magnitude_smooth) for side, a in arms.items()}
-    return steps.segment_steps([(s.name, s.arm) for s in task.steps], kfs, activity, t_end_s)
+    activity = {side: _activity(a, options) for side, a in arms.items()}
+    seg = steps.SegmentOptions(motion_threshold=options.events.motion_threshold)
+    return steps.segment_steps([(s.name, s.arm) for s in task.steps], kfs, activity, t_end_s, seg)
 
 
 def _reference(step_name: str, side: str, t_s: float, arm: ArmResult, palm: np.ndarray,

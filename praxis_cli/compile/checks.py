@@ -7,8 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from praxis_cli.compile.perceive import DEPTH_CELL_PX, Perception
 from praxis_cli.compile.options import CompileOptions
+from praxis_cli.compile.perceive import DEPTH_CELL_PX, Perception
 from praxis_cli.errors import InvalidInputError
 from praxis_cli.geometry import Side
 

@@ -29,6 +29,8 @@ class EventOptions:
         closure_smoothing_s: Gaussian sigma of the closure signal [s].
         closure_rate: Closure speed that counts as a change [1/s].
         closure_min_change: Smallest total closure change that is an event (0..1).
+        joint_min_change: Smallest change of one controlled joint (normalised, 0..1) that is an event on its
+            own, when the mean closure hardly moves (a thumb pressing a button).
         contact_radius_m: Largest palm-to-object distance for a contact or release [m].
         motion_threshold: Smoothed twist magnitude separating rest from motion [m/s].
     """
@@ -36,6 +38,7 @@ class EventOptions:
     closure_smoothing_s: float = 0.05
     closure_rate: float = 0.25
     closure_min_change: float = 0.12
+    joint_min_change: float = 0.3
     contact_radius_m: float = 0.15
     motion_threshold: float = 0.03
 
@@ -81,6 +84,19 @@ def closure_changes(closure: np.ndarray, t_s: np.ndarray, options: EventOptions)
     return out
 
 
+def joint_changes(normalised: np.ndarray, t_s: np.ndarray, options: EventOptions,
+                  known: list[tuple[int, int, float]]) -> list[tuple[int, int, float]]:
+    """(start, end, change) of single-joint stretches (normalised joints (N, 6)) not overlapping ``known``."""
+    single = EventOptions(options.closure_smoothing_s, options.closure_rate, options.joint_min_change)
+    out: list[tuple[int, int, float]] = []
+    for j in range(normalised.shape[1]):
+        for a, b, change in closure_changes(normalised[:, j], t_s, single):
+            overlaps = any(a <= kb and ka <= b for ka, kb, _ in [*known, *out])
+            if not overlaps:
+                out.append((a, b, change))
+    return sorted(out)
+
+
 def nearest_object(point: np.ndarray, object_points: Mapping[str, np.ndarray]) -> tuple[str | None, float]:
     """The object whose nearest point (M, 3) [m] is closest to ``point`` (3,), and that distance [m]."""
     best, best_d = None, np.inf
@@ -94,8 +110,7 @@ def nearest_object(point: np.ndarray, object_points: Mapping[str, np.ndarray]) -
 
 
 def closure_events(
-    closure: np.ndarray,
-    t_s: np.ndarray,
+    stretches: list[tuple[int, int, float]],
     palm_robot: np.ndarray,
     object_points: Mapping[str, np.ndarray] | None,
     options: EventOptions,
@@ -103,15 +118,14 @@ def closure_events(
     """Closure-change starts and completions; completions near an object are contacts or releases.
 
     Args:
-        closure: (N,) closure signal.
-        t_s: (N,) sample times [s].
+        stretches: (start, end, change) of the mean-closure changes (:func:`closure_changes`).
         palm_robot: (N, 3) palm centre in the robot frame [m].
-        object_points: object -> (N, M, 3) points of the object (origin, markers) in the robot frame [m],
-            NaN where unknown; None when no object is tracked.
+        object_points: object -> (N, M, 3) points of the object (origin, markers, parts) in the robot
+            frame [m], NaN where unknown; None when no object is tracked.
         options: Thresholds.
     """
     events = []
-    for start, end, change in closure_changes(closure, t_s, options):
+    for start, end, change in stretches:
         events.append(Event(start, "closure_change"))
         points = {k: v[end] for k, v in (object_points or {}).items()}
         name, distance = nearest_object(palm_robot[end], points)

@@ -11,13 +11,13 @@ from praxis_cli.perception.objects import ObjectObservations
 
 def object_points(observations: ObjectObservations, frames: np.ndarray, T_robot_camera: np.ndarray,
                   task: Any) -> dict[str, np.ndarray]:
-    """object -> (N, M, 3) points (origin and markers) in the robot frame at each of ``frames`` [m].
+    """Object -> (N, M, 3) points (origin and markers) in the robot frame at each of ``frames`` [m].
 
     Each frame takes the nearest observation in time (objects move only when carried); NaN when never seen.
     """
     out = {}
     for obj in task.objects:
-        local = np.array([[0.0, 0.0, 0.0], *[m.T_object_marker.translation for m in obj.markers]])
+        local = local_points(obj)
         seen = observations.frames.get(obj.name)
         if seen is None or len(seen) == 0:
             out[obj.name] = np.full((len(frames), len(local), 3), np.nan)
@@ -30,8 +30,18 @@ def object_points(observations: ObjectObservations, frames: np.ndarray, T_robot_
     return out
 
 
+def local_points(obj: Any) -> np.ndarray:
+    """(M, 3) points of a task object in its frame [m]: origin, markers, and each part's geoms at joint zero.
+
+    The parts (a drawer and its handle, a button) are where a hand grasps an articulated object, often
+    far from its origin and markers.
+    """
+    parts = [(p.T_object_part @ g.T_object_geom).translation for p in getattr(obj, "parts", ()) for g in p.geoms]
+    return np.array([[0.0, 0.0, 0.0], *[m.T_object_marker.translation for m in obj.markers], *parts], dtype=float)
+
+
 def poses_at(observations: ObjectObservations, frame: int, T_robot_camera: np.ndarray) -> dict[str, np.ndarray]:
-    """object -> filtered ``T_robot_object`` (4, 4) at a frame, for every object ever seen."""
+    """Object -> filtered ``T_robot_object`` (4, 4) at a frame, for every object ever seen."""
     out = {}
     for name in sorted(observations.frames):
         T = observations.pose_at(name, frame)

@@ -22,7 +22,17 @@ from praxis_cli.compile.repair import VerifiedSkill, verify_and_repair
 from praxis_cli.errors import VerificationError
 from praxis_cli.geometry import SE3
 from praxis_cli.schema import (
-    Arms, ArucoPerception, Camera, Intrinsics, Marker, Pose, Provenance, Robot, SkillObject, SkillV1, Step,
+    Arms,
+    ArucoPerception,
+    Camera,
+    Intrinsics,
+    Marker,
+    Pose,
+    Provenance,
+    Robot,
+    SkillObject,
+    SkillV1,
+    Step,
 )  # fmt: skip
 
 ROBOT_MODEL_ID = "unitree_g1_29dof_rev_1_0+revo2"
@@ -77,7 +87,7 @@ def compile_perception(task: Any, perception: Perception, options: CompileOption
         points = obj.object_points(perception.objects, traj.frame_index, perception.T_robot_camera, task)
         arms[side] = assemble.arm_keyframes(traj, points, options)
     t_end = max(float(t.t_s[-1]) for t in trajs.values())
-    starts = assemble.step_starts(task, arms, t_end)
+    starts = assemble.step_starts(task, arms, t_end, options)
     keyframes = {side: assemble.draft_keyframes(side, a, task, starts, perception.objects, perception.T_robot_camera)
                  for side, a in arms.items()}
     skill = SkillV1(task=task.name, steps=[Step(name=s.name, arm=s.arm) for s in task.steps],
@@ -86,6 +96,20 @@ def compile_perception(task: Any, perception: Perception, options: CompileOption
     data = {"arms": arms, "step_starts_s": starts, "depth_missing": depth_missing,
             "detection_rates": checks.detection_rates(perception.hands, perception.frame_count)}
     return skill, data
+
+
+def check_strict(verified: VerifiedSkill, options: CompileOptions) -> None:
+    """With ``options.strict``, any dropped keyframe is an error.
+
+    Raises:
+        VerificationError: one line naming the count and the first drop (exit 4).
+    """
+    if options.strict and verified.dropped:
+        first = verified.dropped[0]
+        reason = first.reasons[0] if first.reasons else "infeasible"
+        raise VerificationError(
+            f"--strict: {len(verified.dropped)} keyframe(s) dropped, first {first.side} arm t={first.t_s:.2f} s "
+            f"(step {first.step!r}): {reason[:200]}")
 
 
 def compile_demo(recording_path: str | Path, options: CompileOptions, estimator: Any = None,
@@ -124,11 +148,7 @@ def compile_demo(recording_path: str | Path, options: CompileOptions, estimator:
     t2 = time.perf_counter()
     verified = verify_and_repair(draft, options.repair)
     timings["verification_s"] = time.perf_counter() - t2
-    if options.strict and verified.dropped:
-        first = verified.dropped[0]
-        raise VerificationError(
-            f"--strict: {len(verified.dropped)} keyframe(s) dropped, first {first.side} arm t={first.t_s:.2f} s "
-            f"(step {first.step!r}): {first.reasons[0] if first.reasons else 'infeasible'}")
+    check_strict(verified, options)
     report = report_mod.build_report(verified, perception, data, timings)
     return CompileResult(verified.skill, report)
 
@@ -143,4 +163,4 @@ def write_outputs(result: CompileResult, skill_path: Path, report_dir: Path | No
     save_skill(result.skill, skill_path)
 
 
-__all__ = ["CompileResult", "VerifiedSkill", "compile_demo", "compile_perception", "write_outputs"]
+__all__ = ["CompileResult", "VerifiedSkill", "check_strict", "compile_demo", "compile_perception", "write_outputs"]

@@ -116,8 +116,10 @@ def _context(skill: SkillV1, report: SkillReport, side: str, t_s: float, kin: Ar
     return q
 
 
-def repair_keyframe(kf: Keyframe, side: str, base_q: np.ndarray, kin: ArmKinematics,
-                    checker: SelfCollisionChecker, options: RepairOptions) -> tuple[SE3, float, float, np.ndarray] | None:
+def repair_keyframe(
+    kf: Keyframe, side: str, base_q: np.ndarray, kin: ArmKinematics, checker: SelfCollisionChecker,
+    options: RepairOptions,
+) -> tuple[SE3, float, float, np.ndarray] | None:
     """The nearest feasible pose to a failing keyframe's, its deviation [m, rad] and arm joints, or None.
 
     The pose itself comes first (deviation 0): IK from the nominal posture may find another arm
@@ -200,10 +202,11 @@ def _drop_failing(skill: SkillV1, report: SkillReport) -> tuple[SkillV1, list[Dr
 
 
 def verify_and_repair(skill: SkillV1, options: RepairOptions = RepairOptions(),
-                      check: CheckOptions = CheckOptions(), kin: ArmKinematics | None = None,
+                      check: CheckOptions | None = None, kin: ArmKinematics | None = None,
                       checker: SelfCollisionChecker | None = None) -> VerifiedSkill:
     """Check every keyframe, repair or drop the failing ones, and record the final verification."""
     kin, checker = kin or ArmKinematics(), checker or SelfCollisionChecker()
+    check = check or CheckOptions()
     report = check_skill(skill, options=check, kin=kin, checker=checker)
     skill, dropped, repaired = _repair_round(skill, report, kin, checker, options)
     for _ in range(options.max_rounds):

@@ -40,7 +40,9 @@ class ArmTrajectory:
         return len(self.t_s)
 
 
-def ee_poses(T_robot_camera: np.ndarray, T_camera_wrist: np.ndarray, T_hand_ee: np.ndarray = T_HAND_EE_DEFAULT) -> np.ndarray:
+def ee_poses(
+    T_robot_camera: np.ndarray, T_camera_wrist: np.ndarray, T_hand_ee: np.ndarray = T_HAND_EE_DEFAULT
+) -> np.ndarray:
     """``T_robot_ee`` (N, 4, 4) from ``T_camera_wrist`` (N, 4, 4) and the extrinsic (4, 4)."""
     return np.asarray(T_robot_camera) @ np.asarray(T_camera_wrist) @ np.asarray(T_hand_ee)
 

@@ -60,10 +60,25 @@ def tracks_from_ground_truth(gt: dict, *, require_in_view: bool = True) -> dict[
         for i, fr in enumerate(frames):
             for h in fr["hands"]:
                 if h["side"] == side.value and (h["in_view"] or not require_in_view):
-                    T[i], lm[i], ang[i], ok[i] = _pose(h["T_camera_wrist"]), h["landmarks_camera_m"], h["finger_angles_deg"], True
+                    T[i], lm[i], ang[i], ok[i] = (
+                        _pose(h["T_camera_wrist"]),
+                        h["landmarks_camera_m"],
+                        h["finger_angles_deg"],
+                        True,
+                    )
         if ok.any():
-            out[side] = GtHandTrack(side, np.array([f["t_s"] for f in frames]), np.array([f["frame"] for f in frames]),
-                                    ok.copy(), ok.copy(), T, lm, ang, ok.astype(float), np.zeros(20))
+            out[side] = GtHandTrack(
+                side,
+                np.array([f["t_s"] for f in frames]),
+                np.array([f["frame"] for f in frames]),
+                ok.copy(),
+                ok.copy(),
+                T,
+                lm,
+                ang,
+                ok.astype(float),
+                np.zeros(20),
+            )
     return out
 
 

@@ -2,13 +2,20 @@ import numpy as np
 
 from praxis_cli.compile import se3_batch
 from praxis_cli.compile.events import Event
-from praxis_cli.compile.keyframes import KeyframeOptions, reconstruction_error, select, select_keyframes, twist_magnitude
+from praxis_cli.compile.keyframes import (
+    KeyframeOptions,
+    reconstruction_error,
+    select,
+    select_keyframes,
+    twist_magnitude,
+)
 from praxis_cli.geometry import SE3, SO3, body_twist
 
 
 def _poses(xyz: np.ndarray, yaw: np.ndarray | None = None) -> np.ndarray:
     yaw = np.zeros(len(xyz)) if yaw is None else yaw
-    return np.stack([SE3.from_rotation_translation(SO3.from_rpy(0, 0, y), p).as_matrix() for p, y in zip(xyz, yaw)])
+    poses = [SE3.from_rotation_translation(SO3.from_rpy(0, 0, y), p) for p, y in zip(xyz, yaw, strict=True)]
+    return np.stack([T.as_matrix() for T in poses])
 
 
 def test_batch_twists_match_geometry() -> None:

@@ -33,11 +33,6 @@ def _fails(demo: Path, estimator, tmp_path: Path, match: str) -> None:
     assert not out.exists() and not list(tmp_path.glob(".skill.json*"))
 
 
-@pytest.mark.skip(reason="needs a demo with visible markers; covered by the slow test")
-def test_no_hands_is_an_input_error_naming_the_detection_rates(tiny_demo: Path, tmp_path: Path) -> None:
-    _fails(tiny_demo, _NoHands(), tmp_path, r"no hands found: detection rate left 0\.0%, right 0\.0% over 6 frames")
-
-
 def test_a_marker_never_seen_is_an_input_error(tiny_demo: Path, tmp_path: Path) -> None:
     # At 160x120 the 2.5 cm cup marker is too small to detect.
     _fails(tiny_demo, GroundTruthEstimator(tiny_demo), tmp_path, r"marker of object '\w+' never seen")

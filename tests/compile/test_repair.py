@@ -1,5 +1,4 @@
 import numpy as np
-import pytest
 
 from praxis_cli.compile.repair import RepairOptions, verify_and_repair
 from praxis_cli.geometry import SE3

@@ -10,20 +10,35 @@ H_MAX = np.degrees([1.03, 1.57, 1.41, 1.41, 1.41, 1.41])
 
 def _angles(controlled: list[float]) -> np.ndarray:
     a = dict.fromkeys(REVO2_JOINT_NAMES, 0.0)
-    for name, v in zip(("thumb_proximal", "thumb_metacarpal", "index_proximal", "middle_proximal",
-                        "ring_proximal", "pinky_proximal"), controlled, strict=True):
+    for name, v in zip(
+        ("thumb_proximal", "thumb_metacarpal", "index_proximal", "middle_proximal", "ring_proximal", "pinky_proximal"),
+        controlled,
+        strict=True,
+    ):
         a[name] = v
     return np.array([a[n] for n in REVO2_JOINT_NAMES])
 
 
 def test_h_max_is_each_controlled_joints_upper_limit() -> None:
     np.testing.assert_allclose(h_max_deg(Revo2LimitSet.DESCRIPTION), H_MAX)
-    np.testing.assert_allclose(h_max_deg(Revo2LimitSet.RETARGET), np.degrees([1.0472, 1.5184, 1.4661, 1.4661, 1.4661, 1.4661]))
+    np.testing.assert_allclose(
+        h_max_deg(Revo2LimitSet.RETARGET), np.degrees([1.0472, 1.5184, 1.4661, 1.4661, 1.4661, 1.4661])
+    )
 
 
-@pytest.mark.parametrize(("fraction", "expected"), [
-    (0.0, 0), (-0.3, 0), (1.0, 1000), (1.7, 1000), (0.5, 500), (0.2999, 299), (0.0015, 1), (0.9999, 999),
-])
+@pytest.mark.parametrize(
+    ("fraction", "expected"),
+    [
+        (0.0, 0),
+        (-0.3, 0),
+        (1.0, 1000),
+        (1.7, 1000),
+        (0.5, 500),
+        (0.2999, 299),
+        (0.0015, 1),
+        (0.9999, 999),
+    ],
+)
 def test_motor_command_is_floor_of_1000_times_clipped_ratio(fraction: float, expected: int) -> None:
     m = motor_commands(_angles(list(fraction * H_MAX)))
     assert m.tolist() == [expected] * 6

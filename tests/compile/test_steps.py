@@ -1,8 +1,16 @@
 import numpy as np
+import pytest
 
 from praxis_cli.compile.steps import ArmActivity, StepKeyframe, segment_steps, step_of
+from praxis_cli.tasks import TASK_NAMES
 
-STEPS = [("pick cup", "R"), ("close to left hand", "R"), ("hand over", "both"), ("move to tray", "L"), ("place cup", "L")]
+STEPS = [
+    ("pick cup", "R"),
+    ("close to left hand", "R"),
+    ("hand over", "both"),
+    ("move to tray", "L"),
+    ("place cup", "L"),
+]
 
 
 def _activity(active: list[tuple[float, float]]) -> ArmActivity:
@@ -13,17 +21,56 @@ def _activity(active: list[tuple[float, float]]) -> ArmActivity:
     return ArmActivity(t, m)
 
 
-def test_hand_over_events_segment_into_the_five_steps() -> None:
-    kfs = [StepKeyframe("right", t, k) for t, k in [(1.0, "motion"), (3.8, "contact"), (4.6, "motion"), (6.4, "motion"),
-                                                    (7.7, "release"), (9.0, "motion")]]
-    kfs += [StepKeyframe("left", t, k) for t, k in [(6.4, "motion"), (7.7, "contact"), (10.4, "motion"),
-                                                   (12.2, "motion"), (13.6, "release"), (15.0, "motion")]]
-    activity = {"right": _activity([(1.0, 3.8), (4.6, 6.4), (7.7, 9.0)]),
-                "left": _activity([(6.4, 7.7), (10.4, 12.2), (12.2, 13.6), (13.6, 15.0)])}
+def test_a_pick_ends_after_the_lift_and_a_transport_where_the_other_arm_starts() -> None:
+    kfs = [
+        StepKeyframe("right", t, k)
+        for t, k in [
+            (1.0, "motion"),
+            (3.8, "contact"),
+            (4.6, "motion"),
+            (6.4, "motion"),
+            (7.7, "release"),
+            (9.0, "motion"),
+        ]
+    ]
+    kfs += [
+        StepKeyframe("left", t, k)
+        for t, k in [
+            (6.4, "motion"),
+            (7.7, "contact"),
+            (10.4, "motion"),
+            (12.2, "motion"),
+            (13.6, "release"),
+            (15.0, "motion"),
+        ]
+    ]
+    activity = {
+        "right": _activity([(1.0, 3.8), (3.8, 6.4), (7.7, 9.0)]),
+        "left": _activity([(6.4, 7.7), (10.4, 13.6), (13.6, 15.0)]),
+    }
     starts = segment_steps(STEPS, kfs, activity, 16.0)
     names = [s for s, _ in STEPS]
-    assert len(starts) == 4 and list(starts) == sorted(starts)
-    assert step_of(3.8, names, starts) == "pick cup"
+    assert starts[0] == 4.6  # the first right keyframe 0.3 s after the contact
+    assert starts[1] == 6.4  # the left arm starts to move
     assert step_of(7.7, names, starts) == "hand over"
     assert step_of(13.6, names, starts) == "place cup"
-    assert step_of(11.0, names, starts) == "move to tray"
+
+
+@pytest.mark.parametrize("task_name", TASK_NAMES)
+def test_step_boundaries_of_each_scripted_demo_are_within_half_a_second_of_ground_truth(task_name: str) -> None:
+    from praxis_cli.compile import assemble, checks
+    from praxis_cli.compile import objects as obj
+    from praxis_cli.compile.options import CompileOptions
+    from praxis_cli.tasks import get_task
+    from tests.compile.script_perception import script_perception
+
+    perception, script = script_perception(task_name)
+    task, options = get_task(task_name), CompileOptions(task=task_name)
+    arms = {}
+    for side in checks.usable_sides(perception, options):
+        traj = assemble.arm_trajectory(perception.hands[side], perception.T_robot_camera, options)
+        points = obj.object_points(perception.objects, traj.frame_index, perception.T_robot_camera, task)
+        arms[side.value] = assemble.arm_keyframes(traj, points, options)
+    starts = assemble.step_starts(task, arms, script.duration_s, options)
+    truth = [t0 for t0, _, _ in script.steps[1:]]
+    np.testing.assert_allclose(starts, truth, atol=0.5)

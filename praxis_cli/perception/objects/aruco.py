@@ -39,7 +39,8 @@ def detect_markers(gray: np.ndarray, detector) -> list[MarkerDetection]:  # noqa
     corners, ids, _ = detector.detectMarkers(gray)
     if ids is None:
         return []
-    found = [MarkerDetection(int(i), np.asarray(c, dtype=float).reshape(4, 2)) for c, i in zip(corners, ids.ravel())]
+    found = [MarkerDetection(int(i), np.asarray(c, dtype=float).reshape(4, 2))
+             for c, i in zip(corners, ids.ravel(), strict=True)]
     return sorted(found, key=lambda m: m.marker_id)
 
 

@@ -2,7 +2,8 @@
 
     python benchmarks/bench_hands.py                  # geometry only: skeleton clip, 60 s at 30 fps, 2 hands
     python benchmarks/bench_hands.py --synth hand_over --duration 4   # render with `praxis synth`, MediaPipe
-    python benchmarks/bench_hands.py --demo demo.mcap # an existing synthetic demo (/praxis/ground_truth)
+    python benchmarks/bench_hands.py --demo a.mcap b.mcap  # existing synthetic demos (/praxis/ground_truth)
+    python benchmarks/bench_hands.py --demo           # the five tasks, rendered once into /tmp/praxis_bench_hands
 
 Prints wrist position error [mm] and rotation error [deg] (median, p95), finger angle error [deg] (median)
 over the frames where the hand is in view, and the frames per second of each stage.
@@ -33,20 +34,22 @@ def _rotation_error_deg(R_a, R_b):
     return np.rad2deg(np.arccos(np.clip(cos, -1.0, 1.0)))
 
 
-def _report(name, track, T_true, angles_true, mask) -> None:
+def _report(name, track, T_true, angles_true, mask) -> str:
     m = mask & track.valid
     if not np.any(m):
-        print(f"{name:6s} no frame both in view (ground truth) and valid (estimate) of {mask.sum()} in view")
-        return
+        line = f"{name:6s} no frame both in view (ground truth) and valid (estimate) of {mask.sum()} in view"
+        print(line)
+        return line
     pos = np.linalg.norm(track.T_camera_wrist[m, :3, 3] - T_true[m, :3, 3], axis=1) * 1e3
     rot = _rotation_error_deg(track.T_camera_wrist[m, :3, :3], T_true[m, :3, :3])
     ang = np.abs(track.angles_deg[m] - angles_true[m])
-    print(
-        f"{name:6s} frames {m.sum():5d}/{mask.sum():5d}  wrist pos median {np.median(pos):5.1f} p95 "
+    line = (
+        f"{name:6s} frames {m.sum():4d}/{mask.sum():4d}  wrist pos median {np.median(pos):5.1f} p95 "
         f"{np.percentile(pos, 95):5.1f} mm  rot median {np.median(rot):5.1f} p95 "
-        f"{np.percentile(rot, 95):5.1f} deg  angles median {np.median(ang):5.1f} deg "
-        f"(per joint {np.round(np.median(ang, axis=0), 1).tolist()})"
+        f"{np.percentile(rot, 95):5.1f} deg  angles median {np.median(ang):5.1f} deg"
     )
+    print(line + f" (per joint {np.round(np.median(ang, axis=0), 1).tolist()})")
+    return line
 
 
 def geometry_only(seconds: float) -> None:
@@ -79,7 +82,7 @@ def _ground_truth(path: Path):
     return truth
 
 
-def with_mediapipe(path: Path) -> None:
+def with_mediapipe(path: Path) -> list[str]:
     from praxis_cli.perception.hands.mediapipe_landmarker import HandLandmarker
 
     recording, options = open_recording(path, ReadOptions()), HandOptions()
@@ -115,26 +118,42 @@ def with_mediapipe(path: Path) -> None:
     tracks = tracks_from_observations(frames, np.array(t_ns), recording.intrinsics, options)
     timers["sides+fit"] = time.perf_counter() - start
     n = len(t_ns)
-    print(
+    speed = (
         f"{path.name}: {n} frames; "
         + ", ".join(f"{k} {n / v:.0f} fps" for k, v in timers.items())
         + f"; end to end {n / sum(timers.values()):.1f} fps"
     )
+    print(speed)
     truth = _ground_truth(path)
+    lines = [speed]
     for side, track in tracks.items():
         rows = [truth.get((t, side.value)) for t in t_ns]
         mask = np.array([r is not None and r[2] for r in rows])
         T_true = np.stack([r[0] if r is not None else np.eye(4) for r in rows])
         angles = np.stack([r[1] if r is not None else np.zeros(11) for r in rows])
-        print(f"{side.value}: detected {100 * track.detection_rate:.0f}% of frames")
-        _report(side.value, track, T_true, angles, mask)
+        lines.append(_report(f"{path.stem[:18]:18s} {side.value}", track, T_true, angles, mask))
+    return lines
+
+
+TASKS = ("hand_over", "pour_water", "pull_drawer", "open_lid", "manipulate_pipette")
+
+
+def _rendered(task: str, duration: float, fps: float, seed: int) -> Path:
+    """A cached `praxis synth` render of ``task`` (rendered on first use)."""
+    out = Path(tempfile.gettempdir()) / "praxis_bench_hands" / f"{task}_s{seed}_{duration:g}s_{fps:g}fps.mcap"
+    if not out.exists():
+        out.parent.mkdir(parents=True, exist_ok=True)
+        command = ["praxis", "synth", task, "--out", str(out), "--seed", str(seed)]
+        subprocess.run([*command, "--duration", str(duration), "--fps", str(fps)], check=True)
+    return out
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--demo", type=Path)
+    parser.add_argument("--demo", type=Path, nargs="*", help="demos; none given: render the five tasks")
+    parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--synth", help="task to render with `praxis synth`")
     parser.add_argument(
         "--duration", type=float, default=4.0, help="[s] of the rendered demo / geometry clip"
@@ -159,8 +178,10 @@ def main() -> None:
                 check=True,
             )
             with_mediapipe(out)
-    elif args.demo:
-        with_mediapipe(args.demo)
+    elif args.demo is not None:
+        demos = args.demo or [_rendered(t, args.duration, args.fps, args.seed) for t in TASKS]
+        table = [line for demo in demos for line in with_mediapipe(demo)]
+        print("\n".join(["", "summary:", *table]))
     else:
         geometry_only(60.0 if args.duration == 4.0 else args.duration)
 

@@ -17,8 +17,11 @@ import numpy as np
 from praxis_cli.recording import Intrinsics
 
 # Joint centre behind the visible skin [m], by landmark: wrist, thumb CMC..tip, then MCP/PIP/DIP/tip x 4.
+# About half the thickness there (wrist about 40 mm, fingers 17-22 mm), plus a few mm because the hand is
+# mostly seen at a slant (the ray meets the skin before the joint's nearest surface point) and the patch
+# median reads the nearer skin. Checked on rendered demos (median of truth minus depth at the true pixel).
 SURFACE_OFFSET_M = np.array(
-    [0.014, 0.013, 0.011, 0.009, 0.007] + [0.010, 0.009, 0.008, 0.007] * 4, dtype=np.float64
+    [0.020, 0.013, 0.013, 0.013, 0.013] + [0.013, 0.013, 0.012, 0.011] * 4, dtype=np.float64
 )
 INLIER_TOLERANCE_M = 0.02
 BRIDGED_WEIGHT = 0.5

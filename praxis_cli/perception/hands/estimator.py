@@ -15,7 +15,7 @@ from praxis_cli.errors import InvalidInputError
 from praxis_cli.geometry import Side
 from praxis_cli.perception.hands.depth_lift import lift_landmarks
 from praxis_cli.perception.hands.fit import ClipObservations, FitResult, fit_hand
-from praxis_cli.perception.hands.sides import assign_sides
+from praxis_cli.perception.hands.sides import assign_sides, in_image
 from praxis_cli.perception.hands.track import HandObservation, HandOptions, HandTrack
 from praxis_cli.perception.hands.track_topic import TrackedHand, read_hand_track
 from praxis_cli.recording import Intrinsics
@@ -107,8 +107,13 @@ def tracks_from_observations(
     t_s = (np.asarray(t_ns, dtype=np.int64) - int(t_ns[0])) * 1e-9 if len(t_ns) else np.zeros(0)
     dt_s = float(np.median(np.diff(t_s))) if len(t_s) > 1 else 1.0 / 30.0
     max_gap = max(int(round(options.max_gap_s / max(dt_s, 1e-6))), 0)
+    frames = in_image(frames, intrinsics.width, intrinsics.height, options.edge_margin_px)
+    stationary = None if options.stationary_s is None else max(round(options.stationary_s / dt_s), 2)
+    sides = assign_sides(
+        frames, max_gap, min_stationary_frames=stationary, max_stationary_motion_px=options.stationary_motion_px
+    )
     tracks: dict[Side, HandTrack] = {}
-    for side, observations in assign_sides(frames, max_gap).items():
+    for side, observations in sides.items():
         if any(o is not None for o in observations):
             obs = ClipObservations.stack(observations)
             fit = fit_hand(obs, intrinsics, side, options.fit, dt_s=dt_s, seed=options.seed)

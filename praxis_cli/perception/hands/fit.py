@@ -40,6 +40,16 @@ ANGLE_LIMITS_DEG = np.array(
     [(-10, 100), (-15, 80), (-15, 90)] + [(-25, 100), (-5, 115)] * 4, dtype=np.float64
 )
 """(11, 2) soft human limits [deg] of the fitted angles, CONVENTIONS order."""
+PIXEL_WEIGHT = np.array([0.3, 0.3] + [1.0] * 19)
+"""(21,) trust in the detector's pixel of each landmark: its wrist and thumb CMC are not joint centres."""
+PRIOR_HAND_LENGTH_M = 0.18
+"""Adult wrist-to-fingertip length: ANSUR II means 0.189 m (men) and 0.172 m (women)."""
+HAND_SIZE_LOG_SIGMA = 0.06
+"""Spread of adult hand length (about 6 %), as strong per frame as the data: MediaPipe's keypoints of a
+hand seen edge-on crowd together and would shrink the hand."""
+OCCLUSION_MARGIN_M = 0.012
+OCCLUSION_SCALE_M = 0.010
+LEARNING_RATE = 1.0
 _PALM = (0, 1, 5, 9, 13, 17)
 _DEFAULT_ANGLE_DEG = 15.0
 _HAND_LENGTH_RANGE_M = (0.14, 0.23)
@@ -258,11 +268,14 @@ class _Problem:
         self.wpts = torch.tensor(obs.point_weight, dtype=dtype)
         self.time_scale = (dt_s * 30.0) ** 2  # smoothness sigmas are per frame at 30 fps
         self.limits = torch.tensor(np.deg2rad(ANGLE_LIMITS_DEG), dtype=dtype)
+        self.landmark_weight = torch.tensor(PIXEL_WEIGHT, dtype=dtype)
+        self.detected_frames = float(np.sum(obs.detected))
 
     def start(self, bones0: np.ndarray, R0: np.ndarray, t0: np.ndarray, angles0_deg: np.ndarray) -> None:
         torch = self.torch
         dtype = torch.float32
         self.bones0, self.R0 = torch.tensor(bones0, dtype=dtype), torch.tensor(R0, dtype=dtype)
+        self.log_size0 = float(np.log(bones0[8] / REFERENCE_BONES_M[8] * REFERENCE_HAND_LENGTH_M / PRIOR_HAND_LENGTH_M))
         # Optimised variables are scaled so that a unit step moves the landmarks by about one noise sigma.
         self.t0, self.angles0 = (
             torch.tensor(t0, dtype=dtype),
@@ -277,7 +290,7 @@ class _Problem:
     def state(self):
         from praxis_cli.perception.hands.skeleton_torch import landmarks_in_camera, rotation_from_axis_angle
 
-        log_bones = _STEP["bones"] * self.x_bones
+        log_bones = _STEP["bones"] * (self.x_bones - self.x_bones.mean())  # the size is x_scale's alone
         bones = self.bones0 * self.torch.exp(_STEP["bones"] * self.x_scale + log_bones)
         R = self.R0 @ rotation_from_axis_angle(_STEP["omega"] * self.x_omega)
         t = self.t0 + _STEP["t"] * self.x_t
@@ -294,21 +307,34 @@ class _Problem:
             torch.sum((project(points, k.fx, k.fy, k.cx, k.cy) - self.px) ** 2, dim=-1) / o.pixel_sigma_px**2
         )
         e3d = torch.sum((points - self.pts) ** 2, dim=-1) / o.depth_sigma_m**2
-        data = torch.sum(self.wpx * _huber(e2d)) + torch.sum(self.wpts * _huber(e3d))
+        visible = self._visibility(points)
+        data = torch.sum(self.wpx * self.landmark_weight * (0.2 + 0.8 * visible) * _huber(e2d))
+        data = data + torch.sum(self.wpts * self.landmark_weight * visible * _huber(e3d))
         s = self.time_scale
         smooth = (
             _second_difference_cost(t, o.accel_sigma_m * s)
             + _second_difference_cost(R.reshape(-1, 9), o.rotation_sigma * s)
             + _second_difference_cost(angles, o.angle_sigma_rad * s)
         )
-        prior = 0.5 * torch.sum(log_bones**2) / o.bone_sigma**2
+        prior = 0.5 * self.detected_frames * torch.sum(log_bones**2) / o.bone_sigma**2
+        log_size = self.log_size0 + _STEP["bones"] * self.x_scale
+        prior = prior + 0.5 * self.detected_frames * torch.sum(log_size**2) / HAND_SIZE_LOG_SIGMA**2
         over = torch.relu(angles - self.limits[:, 1]) + torch.relu(self.limits[:, 0] - angles)
         limits = 0.5 * torch.sum(over**2) / (0.2 * o.angle_sigma_rad) ** 2
         return data + smooth + prior + limits
 
+    def _visibility(self, points):
+        """(T, 21) 0..1, detached: ~0 where the model joint lies far behind the measured surface.
+
+        Such a landmark is hidden behind something nearer (another finger, an object): its depth belongs to
+        the occluder and the detector's pixel is a guess, so both terms are gated down.
+        """
+        behind = (points.detach()[..., 2] - self.pts[..., 2] - OCCLUSION_MARGIN_M) * (self.wpts > 0)
+        return 1.0 / (1.0 + (self.torch.relu(behind) / OCCLUSION_SCALE_M) ** 2)
+
     def optimise(self) -> None:
         adam = self.torch.optim.Adam(
-            [self.x_t, self.x_omega, self.x_angles, self.x_scale, self.x_bones], lr=1.0
+            [self.x_t, self.x_omega, self.x_angles, self.x_scale, self.x_bones], lr=LEARNING_RATE
         )
         schedule = self.torch.optim.lr_scheduler.CosineAnnealingLR(
             adam, T_max=max(self.options.iterations, 1)

@@ -5,6 +5,11 @@ vote. Detections are first linked into tracklets by continuity (nearest landmark
 hand's size, across short gaps); each tracklet's side is then decided by its geometry, summed over its frames:
 the thumb side against the palmar normal (:func:`.hand_frame.chirality` of the lifted 3D points), plus the
 labels. Tracklets that overlap in time get different sides, the most certain tracklet first.
+
+Two kinds of detection are not the demonstrator's working hands and are dropped first: a hand whose wrist
+landmark lies outside the image (a hand at the image edge, entering or resting there: its wrist, and so
+its pose, is a guess), and a tracklet that never moves (a resting hand, or a hand-like pattern in the
+scene), judged over at least ``min_stationary_frames``.
 """
 
 from __future__ import annotations
@@ -22,6 +27,7 @@ from praxis_cli.perception.hands.track import HandObservation
 LABEL_VOTE = 0.3  # weight of a label (times its score) against a clear geometric vote of 1
 CHIRALITY_SCALE = 0.08  # chirality at which the geometric vote saturates (relaxed hand: about 0.2)
 DUPLICATE_PX = 0.25  # two detections closer than this share of the hand size are one hand
+WRIST = 0
 
 
 @dataclass
@@ -107,17 +113,46 @@ def tracklets(
     return [t.observations for t in done + active]
 
 
+def in_image(
+    frames: Sequence[Sequence[HandObservation]], width: int, height: int, margin_px: float = 0.0
+) -> list[list[HandObservation]]:
+    """``frames`` without the detections whose wrist landmark lies outside the image (by > ``margin_px``)."""
+    lo, hi = -margin_px, np.array([width, height]) + margin_px
+    return [
+        [o for o in detections if np.all((o.landmarks_px[WRIST] >= lo) & (o.landmarks_px[WRIST] <= hi))]
+        for detections in frames
+    ]
+
+
+def is_stationary(observations: Sequence[HandObservation], min_frames: int, max_motion_px: float) -> bool:
+    """A tracklet over >= ``min_frames`` frames whose mean landmark never leaves a ``max_motion_px`` box."""
+    if observations[-1].frame - observations[0].frame + 1 < min_frames:
+        return False
+    centres = np.stack([np.mean(o.landmarks_px, axis=0) for o in observations])
+    return bool(np.all(np.ptp(centres, axis=0) < max_motion_px))
+
+
 def assign_sides(
-    frames: Sequence[Sequence[HandObservation]], max_gap_frames: int
+    frames: Sequence[Sequence[HandObservation]],
+    max_gap_frames: int,
+    *,
+    min_stationary_frames: int | None = None,
+    max_stationary_motion_px: float = 10.0,
 ) -> dict[Side, list[HandObservation | None]]:
     """Per side, its observation in each frame (None where not seen).
 
     Args:
         frames: Per frame, the hands detected (any number, labels possibly wrong).
         max_gap_frames: Longest run of missed frames a tracklet survives.
+        min_stationary_frames: Tracklets this long or longer that never move by ``max_stationary_motion_px``
+            [px] are dropped; None keeps every tracklet.
+        max_stationary_motion_px: See ``min_stationary_frames`` [px].
     """
     chosen: list[tuple[_Tracklet, Side]] = []
-    voted = [(t, t.vote()) for t in (_Tracklet(o) for o in tracklets(frames, max_gap_frames))]
+    linked = tracklets(frames, max_gap_frames)
+    if min_stationary_frames is not None:
+        linked = [t for t in linked if not is_stationary(t, min_stationary_frames, max_stationary_motion_px)]
+    voted = [(t, t.vote()) for t in (_Tracklet(o) for o in linked)]
     for tracklet, vote in sorted(voted, key=lambda item: -abs(item[1])):
         preferred = Side.RIGHT if vote >= 0.0 else Side.LEFT
         for side in (preferred, Side.LEFT if preferred is Side.RIGHT else Side.RIGHT):

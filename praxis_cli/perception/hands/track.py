@@ -113,7 +113,7 @@ class FitOptions:
     """
 
     iterations: int = 100
-    pixel_sigma_px: float = 3.0
+    pixel_sigma_px: float = 6.0
     depth_sigma_m: float = 0.008
     accel_sigma_m: float = 0.004
     rotation_sigma: float = 0.03
@@ -133,6 +133,10 @@ class HandOptions:
         min_detection_confidence: MediaPipe palm-detector threshold, 0..1.
         patch_radius_px: Half size of the depth patch around each landmark [px].
         max_gap_s: Longest run of missed frames bridged between detections [s].
+        edge_margin_px: Detections whose wrist landmark lies further outside the image are dropped [px].
+        stationary_s: Tracklets seen over at least this long that never move by ``stationary_motion_px``
+            are dropped (a resting hand or a hand-like pattern) [s]; None keeps them.
+        stationary_motion_px: See ``stationary_s`` [px].
         fit: Fit settings.
         seed: Seed of every random source (torch).
     """
@@ -142,6 +146,9 @@ class HandOptions:
     min_detection_confidence: float = 0.5
     patch_radius_px: int = 2
     max_gap_s: float = 0.5
+    edge_margin_px: float = 0.0
+    stationary_s: float | None = 1.5
+    stationary_motion_px: float = 10.0
     fit: FitOptions = field(default_factory=FitOptions)
     seed: int = 0
 

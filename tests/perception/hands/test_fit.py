@@ -1,5 +1,7 @@
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -48,3 +50,21 @@ def test_fit_is_better_than_its_closed_form_start() -> None:
     fitted = fit_hand(obs, INTRINSICS, Side.LEFT, FitOptions(), dt_s=clip.dt_s)
     assert np.nanmedian(fitted.pixel_residual_px) < 0.8 * np.nanmedian(start.pixel_residual_px)
     assert np.median(_errors(clip, fitted, slice(None))[2]) < np.median(_errors(clip, start, slice(None))[2])
+
+
+def test_depths_of_an_occluder_in_front_of_hidden_fingers_do_not_bias_the_fit() -> None:
+    """Ring and pinky hidden behind something 4-8 cm nearer (their depth is the occluder's): gated out."""
+    clip = make_clip(60, Side.RIGHT, seed=5, outlier_rate=0.0)
+    hidden = [13, 14, 15, 16, 17, 18, 19, 20]
+    rng = np.random.default_rng(3)
+    observations = []
+    for o in clip.observations:
+        points = o.points_camera.copy()
+        nearer = rng.uniform(0.04, 0.08, (len(hidden), 1))
+        points[hidden] *= 1.0 - nearer / points[hidden, 2:3]
+        observations.append(dataclasses.replace(o, points_camera=points))
+    result = fit_hand(ClipObservations.stack(observations), INTRINSICS, Side.RIGHT, FitOptions(), dt_s=clip.dt_s)
+    # Frames 20+ only: the closed-form start of the first frames is wrong here and the 100 iterations do not
+    # recover it (open issue, docs/HANDS.md); ungated, these frames are off by ~21 mm / 5 deg.
+    position, rotation, _ = _errors(clip, result, slice(20, None))
+    assert np.median(position) < 0.010 and np.median(rotation) < 4.0

@@ -63,3 +63,28 @@ def test_a_duplicate_detection_of_one_hand_is_dropped() -> None:
     assigned = assign_sides(frames, max_gap_frames=3)
     assert all(o is None for o in assigned[Side.LEFT])
     assert all(o.score == 0.95 for o in assigned[Side.RIGHT])
+
+
+def _at(o, shift_px):
+    return dataclasses.replace(o, landmarks_px=o.landmarks_px + np.asarray(shift_px, dtype=float))
+
+
+def test_a_hand_whose_wrist_is_outside_the_image_is_dropped() -> None:
+    from praxis_cli.perception.hands.sides import in_image
+
+    right = make_clip(6, Side.RIGHT, seed=9)
+    frames = [[o, _at(o, (-o.landmarks_px[0, 0] - 16.0, 0.0))] for o in right.observations]
+    kept = in_image(frames, 640, 480)
+    assert [len(f) for f in kept] == [1] * 6
+    assert all(f[0] is o for f, o in zip(kept, right.observations, strict=True))
+
+
+def test_a_tracklet_that_never_moves_is_dropped_and_a_moving_one_kept() -> None:
+    right = make_clip(60, Side.RIGHT, seed=10)
+    still = right.observations[0]
+    frames = [[o, dataclasses.replace(still, frame=i, label=Side.LEFT)] for i, o in enumerate(right.observations)]
+    assigned = assign_sides(frames, max_gap_frames=3, min_stationary_frames=45)
+    assert all(o is None for o in assigned[Side.LEFT])
+    assert sum(o is not None for o in assigned[Side.RIGHT]) == 60
+    kept = assign_sides(frames, max_gap_frames=3, min_stationary_frames=None)
+    assert sum(o is not None for side in Side for o in kept[side]) > 100  # both hands kept

@@ -3,9 +3,9 @@
 Every keyframe goes through the foundation's checks (IK reach, joint limits, self-collision, hand). A
 keyframe whose arm fails (unreachable, out of limits, colliding) is repaired when a nearby feasible pose
 exists within ``max_position_m`` and ``max_rotation_rad`` of the demonstrated one: the candidates, by
-increasing deviation, are the pose the IK reaches closest to the target, then the target moved by 1 cm
-steps toward the shoulder, up, outward or forward (and the IK's closest pose to each). The first candidate
-that passes every check replaces the pose and the deviation is recorded (``Verification.repaired``,
+increasing deviation, are the pose itself with another (collision-free) arm configuration, the pose the IK
+reaches closest to the target, then the target moved by 1 cm steps toward the shoulder, up, outward or
+forward (and the IK's closest pose to each). The first candidate that passes every check replaces the pose and the deviation is recorded (``Verification.repaired``,
 ``repair_position_m``, ``repair_rotation_rad``, ``reasons``). A keyframe with no such candidate is dropped
 with its reasons. The whole skill is then checked again (the other arm's context changed) until stable.
 """
@@ -19,14 +19,16 @@ import numpy as np
 
 from praxis_cli.geometry import SE3
 from praxis_cli.kinematics.collision import SelfCollisionChecker
-from praxis_cli.kinematics.ik import ArmKinematics
-from praxis_cli.kinematics.verify import set_arm, set_hand, verify_pose
+from praxis_cli.kinematics.ik import ArmKinematics, IKOptions
+from praxis_cli.kinematics.verify import set_arm, set_hand, solve_ik_collision_free
 from praxis_cli.robots.assembly import FULL_JOINT_NAMES, g1_revo2_model
 from praxis_cli.robots.frames import link_transform
 from praxis_cli.schema import IKSolution, Keyframe, Pose, SkillV1, Verification
 from praxis_cli.verification import CheckOptions, KeyframeResult, SkillReport, check_skill, rest_arm_posture
 
 RepairFn = Callable[[Keyframe], Keyframe]
+_REPAIR_IK = IKOptions(max_restarts=2)
+"""Candidates are many and close together: warm starts plus two restarts (the collision search adds more)."""
 
 
 @dataclass(frozen=True)
@@ -79,17 +81,11 @@ def _directions(side: str, position: np.ndarray) -> list[np.ndarray]:
     return [toward, np.array([0.0, 0.0, 1.0]), outward, np.array([1.0, 0.0, 0.0])]
 
 
-def candidates(target: SE3, side: str, kin: ArmKinematics, options: RepairOptions) -> list[SE3]:
-    """Nearby poses to try, by increasing position deviation from ``target``."""
-    out = []
+def moved_targets(target: SE3, side: str, options: RepairOptions) -> list[SE3]:
+    """The target moved in ``step_m`` steps toward the shoulder, up, outward and forward, nearest first."""
     steps = np.arange(options.step_m, options.max_position_m + 1e-9, options.step_m)
-    moved = [target] + [SE3.from_rotation_translation(target.rotation, target.translation + d * u)
-                        for d in steps for u in _directions(side, np.asarray(target.translation))]
-    for T in moved:
-        result = kin.solve_ik(T, side)
-        out += [T, kin.forward(result.q, side)]
-    within = [T for T in out if _within(target, T, options)]
-    return sorted(within[1:], key=lambda T: target.distance_to(T))
+    units = _directions(side, np.asarray(target.translation))
+    return [SE3.from_rotation_translation(target.rotation, target.translation + d * u) for d in steps for u in units]
 
 
 def _within(a: SE3, b: SE3, options: RepairOptions) -> bool:
@@ -116,22 +112,36 @@ def _context(skill: SkillV1, report: SkillReport, side: str, t_s: float, kin: Ar
     return q
 
 
+def _feasible(T: SE3, side: str, base_q: np.ndarray, q_warm: np.ndarray | None, kin: ArmKinematics,
+              checker: SelfCollisionChecker) -> tuple[bool, np.ndarray]:
+    """Whether ``T`` has a reached, in-limits, collision-free arm solution; and the arm joints found."""
+    result, free = solve_ik_collision_free(kin, checker, T, side, q_warm, base_q, _REPAIR_IK, attempts=8, candidates=1)
+    return result.success and free and kin.within_limits(result.q, side), np.asarray(result.q)
+
+
 def repair_keyframe(
     kf: Keyframe, side: str, base_q: np.ndarray, kin: ArmKinematics, checker: SelfCollisionChecker,
-    options: RepairOptions,
+    options: RepairOptions, q_warm: np.ndarray | None = None,
 ) -> tuple[SE3, float, float, np.ndarray] | None:
     """The nearest feasible pose to a failing keyframe's, its deviation [m, rad] and arm joints, or None.
 
-    The pose itself comes first (deviation 0): IK from the nominal posture may find another arm
-    configuration that is collision-free.
+    Candidates, nearest first: the pose itself (another IK branch may be collision-free), the pose the IK
+    gets closest to, then the pose moved by :func:`moved_targets` (each with its IK-closest pose). IK is
+    warm-started from ``q_warm`` (the arm's last checked solution) and searches collision-free branches.
     """
     target = kf.T_robot_ee.to_se3()
-    hands = {side: np.asarray(kf.hand_angles_deg)}
-    for T in [target, *candidates(target, side, kin, options)]:
-        check = verify_pose({side: T}, kin, checker, hand_angles_deg=hands, base_q_full=base_q)
-        if check.ok:
+    base = np.array(base_q, dtype=float)
+    set_hand(base, side, np.asarray(kf.hand_angles_deg))
+    for T in [target, *moved_targets(target, side, options)]:
+        ok, q = _feasible(T, side, base, q_warm, kin, checker)
+        if not ok:
+            closest = kin.forward(q, side)
+            if not _within(target, closest, options):
+                continue
+            T = closest
+            ok, q = _feasible(T, side, base, q, kin, checker)
+        if ok:
             pos, rot = target.distance_to(T)
-            q = np.array([check.q_full[FULL_JOINT_NAMES.index(n)] for n in kin.joint_names(side)])
             return T, pos, rot, q
     return None
 
@@ -163,7 +173,8 @@ def _repair_round(skill: SkillV1, report: SkillReport, kin, checker, options) ->
             if r.ok or not _arm_failed(r):
                 arms[side].append(kf)
                 continue
-            fix = repair_keyframe(kf, side, _context(skill, report, side, kf.t_s, kin), kin, checker, options)
+            base = _context(skill, report, side, kf.t_s, kin)
+            fix = repair_keyframe(kf, side, base, kin, checker, options, np.asarray(r.q_arm))
             if fix is None:
                 dropped.append(Dropped(side, kf.t_s, kf.frame_index, kf.step, r.reasons))
             else:

@@ -19,6 +19,10 @@ from praxis_cli.kinematics.ik import ArmKinematics, IKOptions
 from praxis_cli.robots.assembly import FULL_JOINT_NAMES, hand_joint_names
 
 _INDEX = {n: i for i, n in enumerate(FULL_JOINT_NAMES)}
+_HAND_LINKS = {
+    side: frozenset({f"{side}_hand_base_link"} | {j.replace("_joint", "_link") for j in hand_joint_names(side)})
+    for side in ("left", "right")
+}
 _DEFAULT_OPTIONS = IKOptions()
 
 
@@ -154,6 +158,11 @@ def check_path(
     return PathCheck(not hits, float(worst), tuple(hits))
 
 
+def _fixed_by_ee(side: str, link: str) -> bool:
+    """Links whose pose the EE pose alone determines: the wrist yaw link and the hand's links."""
+    return link == f"{side}_wrist_yaw_link" or link in _HAND_LINKS[side]
+
+
 def solve_ik_collision_free(
     kin: ArmKinematics,
     checker: SelfCollisionChecker,
@@ -170,6 +179,8 @@ def solve_ik_collision_free(
     The 7-DoF arm is redundant: an EE pose usually has other arm configurations (elbow up/out instead of
     into the torso). The warm-started solution is kept when it is free; otherwise seeded restarts look for
     up to ``candidates`` collision-free solutions and the one closest to ``q_init`` wins (continuity).
+    When every colliding pair involves a link that the EE pose fixes (the wrist yaw link and the hand),
+    no other branch can help and the search is skipped.
 
     Returns:
         The chosen result and whether it is collision-free (False: the warm solution, still colliding).
@@ -183,6 +194,8 @@ def solve_ik_collision_free(
     first = kin.solve_ik(target, side, q_init, options)
     if not first.success or free(first.q):
         return first, first.success
+    if all(_fixed_by_ee(side, a) or _fixed_by_ee(side, b) for a, b in checker.check(q_full).colliding_pairs):
+        return first, False
     reference = first.q if q_init is None else np.asarray(q_init, dtype=float)
     single = IKOptions(options.position_tolerance_m, options.rotation_tolerance_rad, options.max_iterations,
                        options.damping, 0, options.seed)

@@ -5,7 +5,8 @@ keyframe whose arm fails (unreachable, out of limits, colliding) is repaired whe
 exists within ``max_position_m`` and ``max_rotation_rad`` of the demonstrated one: the candidates, by
 increasing deviation, are the pose itself with another (collision-free) arm configuration, the pose the IK
 reaches closest to the target, then the target moved by 1 cm steps toward the shoulder, up, outward or
-forward (and the IK's closest pose to each). The first candidate that passes every check replaces the pose and the deviation is recorded (``Verification.repaired``,
+forward (and the IK's closest pose to each). The first candidate that passes every check replaces the pose
+and the deviation is recorded (``Verification.repaired``,
 ``repair_position_m``, ``repair_rotation_rad``, ``reasons``). A keyframe with no such candidate is dropped
 with its reasons. The whole skill is then checked again (the other arm's context changed) until stable.
 """

@@ -15,7 +15,7 @@ import numpy as np
 from praxis_cli.geometry import SE3
 from praxis_cli.kinematics.collision import SelfCollisionChecker
 from praxis_cli.kinematics.hand import angles_within_limits, mimic_violations
-from praxis_cli.kinematics.ik import ArmKinematics, IKOptions
+from praxis_cli.kinematics.ik import ArmKinematics, IKOptions, IKResult
 from praxis_cli.robots.assembly import FULL_JOINT_NAMES, hand_joint_names
 
 _INDEX = {n: i for i, n in enumerate(FULL_JOINT_NAMES)}
@@ -170,7 +170,7 @@ def solve_ik_collision_free(
     side: str,
     q_init: np.ndarray | None,
     base_q_full: np.ndarray,
-    options: IKOptions = IKOptions(),
+    options: IKOptions = IKOptions(),  # noqa: B008 - frozen, never mutated
     attempts: int = 32,
     candidates: int = 3,
 ) -> tuple[IKResult, bool]:

@@ -75,17 +75,21 @@ def _shoulder(side: str) -> np.ndarray:
     return link_transform(g1_revo2_model(), f"{side}_shoulder_pitch_link", {})[:3, 3]
 
 
-def _directions(side: str, position: np.ndarray) -> list[np.ndarray]:
-    toward = _shoulder(side) - position
-    toward /= max(np.linalg.norm(toward), 1e-9)
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / max(float(np.linalg.norm(v)), 1e-9)
+
+
+def _directions(side: str, position: np.ndarray, away: np.ndarray | None = None) -> list[np.ndarray]:
+    """Repair directions: away from the other hand (when given), toward the shoulder, up, outward, forward."""
     outward = np.array([0.0, 1.0 if side == "left" else -1.0, 0.0])
-    return [toward, np.array([0.0, 0.0, 1.0]), outward, np.array([1.0, 0.0, 0.0])]
+    units = [_unit(_shoulder(side) - position), np.array([0.0, 0.0, 1.0]), outward, np.array([1.0, 0.0, 0.0])]
+    return ([_unit(away)] if away is not None else []) + units
 
 
-def moved_targets(target: SE3, side: str, options: RepairOptions) -> list[SE3]:
-    """The target moved in ``step_m`` steps toward the shoulder, up, outward and forward, nearest first."""
+def moved_targets(target: SE3, side: str, options: RepairOptions, away: np.ndarray | None = None) -> list[SE3]:
+    """The target moved in ``step_m`` steps along :func:`_directions`, nearest first."""
     steps = np.arange(options.step_m, options.max_position_m + 1e-9, options.step_m)
-    units = _directions(side, np.asarray(target.translation))
+    units = _directions(side, np.asarray(target.translation), away)
     return [SE3.from_rotation_translation(target.rotation, target.translation + d * u) for d in steps for u in units]
 
 
@@ -133,7 +137,10 @@ def repair_keyframe(
     target = kf.T_robot_ee.to_se3()
     base = np.array(base_q, dtype=float)
     set_hand(base, side, np.asarray(kf.hand_angles_deg))
-    for T in [target, *moved_targets(target, side, options)]:
+    other = "right" if side == "left" else "left"
+    other_ee = kin.forward(base[[FULL_JOINT_NAMES.index(n) for n in kin.joint_names(other)]], other).translation
+    away = np.asarray(target.translation) - other_ee
+    for T in [target, *moved_targets(target, side, options, away)]:
         ok, q = _feasible(T, side, base, q_warm, kin, checker)
         if not ok:
             closest = kin.forward(q, side)
@@ -216,18 +223,27 @@ def _drop_failing(skill: SkillV1, report: SkillReport) -> tuple[SkillV1, list[Dr
 def verify_and_repair(skill: SkillV1, options: RepairOptions = RepairOptions(),
                       check: CheckOptions | None = None, kin: ArmKinematics | None = None,
                       checker: SelfCollisionChecker | None = None) -> VerifiedSkill:
-    """Check every keyframe, repair or drop the failing ones, and record the final verification."""
+    """Check every keyframe, repair or drop the failing ones, and record the final verification.
+
+    Repair runs in rounds: a repair changes the other arm's context (hand-over, bimanual holds), so the
+    skill is checked again and what fails then is repaired again, up to ``options.max_rounds``; anything
+    still failing after the last round is dropped.
+    """
     kin, checker = kin or ArmKinematics(), checker or SelfCollisionChecker()
     check = check or CheckOptions()
-    report = check_skill(skill, options=check, kin=kin, checker=checker)
-    skill, dropped, repaired = _repair_round(skill, report, kin, checker, options)
+    dropped: list[Dropped] = []
+    repaired = 0
     for _ in range(options.max_rounds):
         report = check_skill(skill, options=check, kin=kin, checker=checker)
         if not any(_arm_failed(r) for r in report.keyframes):
             break
+        skill, more, fixed = _repair_round(skill, report, kin, checker, options)
+        dropped += more
+        repaired += fixed
+    else:
+        report = check_skill(skill, options=check, kin=kin, checker=checker)
         skill, more = _drop_failing(skill, report)
         dropped += more
-    else:
         report = check_skill(skill, options=check, kin=kin, checker=checker)
     arms = {side: [_record(kf, r) for kf, r in zip(getattr(skill.arms, side),
                                                    [r for r in report.keyframes if r.side == side], strict=True)]

@@ -12,7 +12,8 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "praxis_cli"
 
-# Which praxis subpackages each subpackage may import (besides itself and praxis_cli.errors).
+# Which praxis subpackages each subpackage may import (besides itself, praxis_cli.errors and praxis_cli.atomic,
+# the stdlib-only modules every layer may use).
 ALLOWED: dict[str, set[str]] = {
     "geometry": set(),
     "robots": {"geometry"},
@@ -79,7 +80,7 @@ def test_imports_point_one_way(path: Path) -> None:
     allowed = ALLOWED.get(sub, set())
     for name in _imports(ast.parse(path.read_text()), top_level_only=False):
         parts = name.split(".")
-        if parts[0] != "praxis_cli" or len(parts) < 2 or parts[1] in {sub, "errors"}:
+        if parts[0] != "praxis_cli" or len(parts) < 2 or parts[1] in {sub, "errors", "atomic"}:
             continue
         assert "*" in allowed or parts[1] in allowed, f"{path.name} ({sub}) imports {name}"
         assert parts[1] != "cli" or sub == "cli", f"{path.name} imports the CLI"

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
@@ -18,6 +17,7 @@ from typing import Any, Literal
 import numpy as np
 from mcap.writer import CompressionType, Writer
 
+from praxis_cli import atomic
 from praxis_cli.errors import InvalidInputError
 from praxis_cli.recording import msgdefs
 from praxis_cli.recording._pose import matrix_from_pose
@@ -74,9 +74,7 @@ class RecordingWriter:
         self._encoder: Ros2Encoder | FoxgloveEncoder | None = None
 
     def __enter__(self) -> RecordingWriter:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=self.path.parent)
-        self._tmp, self._file = Path(tmp), os.fdopen(fd, "wb")
+        self._file, self._tmp = atomic.open_beside(self.path)
         self._writer = Writer(self._file, chunk_size=self.chunk_size, compression=CompressionType.ZSTD)
         encoder_type = Ros2Encoder if self.profile == "ros2" else FoxgloveEncoder
         self._writer.start(profile=encoder_type.profile, library=LIBRARY)
@@ -96,16 +94,13 @@ class RecordingWriter:
         if self._writer is None:
             return
         self._writer.finish()  # type: ignore[no-untyped-call]
-        self._file.close()
         assert self._tmp is not None
-        os.replace(self._tmp, self.path)
+        atomic.commit(self._file, self._tmp, self.path)
         self._writer = None
 
     def _abort(self) -> None:
-        if self._file is not None:
-            self._file.close()
-        if self._tmp is not None and self._tmp.exists():
-            self._tmp.unlink()
+        if self._file is not None and self._tmp is not None:
+            atomic.discard(self._file, self._tmp)
         self._writer = None
 
     def write_static(

@@ -7,12 +7,11 @@ The file (``praxis_cli/robots/data/collision_filter.json``) is written by
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+from praxis_cli import atomic
 from praxis_cli.errors import InvalidInputError
 
 FILTER_FORMAT = "praxis.collision_filter/1"
@@ -71,10 +70,5 @@ def load_collision_filter(path: Path | None = None) -> CollisionFilter:
 
 
 def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, path)
+    """Write ``text`` (UTF-8) to ``path`` through a temporary file and a rename."""
+    atomic.write_atomic(path, text.encode("utf-8"))

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
+from praxis_cli.atomic import write_atomic
 from praxis_cli.errors import SchemaError
 from praxis_cli.schema.skill_v1 import SCHEMA_VERSION_V1, SkillV1
 
@@ -97,21 +97,6 @@ def dump_skill(skill: Skill) -> bytes:
     """Serialise a skill deterministically: fixed field order, 2-space indent, trailing newline."""
     document = skill.model_dump(mode="json")
     return (json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n").encode("utf-8")
-
-
-def write_atomic(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to a temporary file beside ``path``, then rename it over ``path``."""
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent or ".")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def save_skill(skill: Skill, path: str | os.PathLike[str]) -> None:

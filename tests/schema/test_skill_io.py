@@ -130,3 +130,14 @@ def test_keyframe_factory_defaults_are_valid() -> None:
     doc = skill_document()
     doc["arms"]["left"] = [keyframe(0.2, step="place cup")]
     assert len(parse_skill(_bytes(doc)).arms.left) == 1
+
+
+def test_saved_files_get_normal_permissions_not_the_temporary_files_0600(tmp_path: Path) -> None:
+    import os
+    import stat
+
+    target = tmp_path / "skill.json"
+    save_skill(parse_skill(_bytes(skill_document())), target)
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(target.stat().st_mode) == 0o666 & ~umask

@@ -14,7 +14,10 @@ from typing import Annotated
 import typer
 
 from praxis_cli import __version__
+from praxis_cli.cli import compile as compile_cmd
 from praxis_cli.cli import probe as probe_cmd
+from praxis_cli.cli import run as run_cmd
+from praxis_cli.cli import synth as synth_cmd
 from praxis_cli.cli import validate as validate_cmd
 from praxis_cli.cli.console import report_error
 from praxis_cli.errors import ExitCode, PraxisError
@@ -33,6 +36,9 @@ def build_app() -> typer.Typer:
     app.command("validate")(validate_cmd.validate)
     app.command("inspect")(validate_cmd.inspect)
     app.command("probe")(probe_cmd.probe)
+    app.command("run")(run_cmd.run)
+    app.command("compile")(compile_cmd.compile_cmd)
+    app.command("synth")(synth_cmd.synth)
     return app
 
 
@@ -44,7 +50,8 @@ def _show_version(value: bool) -> None:
 
 def _root(
     version: Annotated[
-        bool, typer.Option("--version", callback=_show_version, is_eager=True, help="Print the version and exit.")
+        bool,
+        typer.Option("--version", callback=_show_version, is_eager=True, help="Print the version and exit."),
     ] = False,
 ) -> None:
     """One egocentric RGB-D demonstration to a verified keyframe skill for a G1 with Revo2 hands."""
@@ -62,7 +69,11 @@ def main(argv: list[str] | None = None) -> int:
         report_error(err)
         return int(err.exit_code)
     except SystemExit as ex:
-        return ex.code if isinstance(ex.code, int) else int(ExitCode.OK if ex.code is None else ExitCode.INTERNAL)
+        return (
+            ex.code
+            if isinstance(ex.code, int)
+            else int(ExitCode.OK if ex.code is None else ExitCode.INTERNAL)
+        )
     return int(ExitCode.OK)
 
 

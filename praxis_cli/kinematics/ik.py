@@ -71,6 +71,17 @@ class IKOptions:
     seed: int = 0
 
 
+class _Arm(NamedTuple):
+    """One arm's reduced model, its data, the EE frame id, joint names and cached limits (n,) [rad]."""
+
+    model: pin.Model
+    data: pin.Data
+    fid: int
+    names: tuple[str, ...]
+    lo: np.ndarray
+    hi: np.ndarray
+
+
 class ArmKinematics:
     """Forward and inverse kinematics of both G1 arms to their ``{side}_ee`` frames.
 
@@ -84,15 +95,18 @@ class ArmKinematics:
     def __init__(self, with_waist: bool = False, robot_file: Path | None = None) -> None:
         self.with_waist = with_waist
         self.robot_file = robot_file
-        self._arms: dict[str, tuple[pin.Model, pin.Data, int, tuple[str, ...]]] = {}
+        self._arms: dict[str, _Arm] = {}
 
-    def _arm(self, side: str) -> tuple[pin.Model, pin.Data, int, tuple[str, ...]]:
+    def _arm(self, side: str) -> _Arm:
         side = str(side)
         if side not in self._arms:
             if side not in SIDES:
                 raise InvalidInputError(f"side is {side!r}, expected one of {', '.join(SIDES)}")
             model, names = arm_model(side, self.with_waist, self.robot_file)
-            self._arms[side] = (model, model.createData(), model.getFrameId(ee_frame_name(side)), names)
+            lo, hi = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
+            lo.setflags(write=False)
+            hi.setflags(write=False)
+            self._arms[side] = _Arm(model, model.createData(), model.getFrameId(ee_frame_name(side)), names, lo, hi)
         return self._arms[side]
 
     def joint_names(self, side: str) -> tuple[str, ...]:
@@ -101,8 +115,8 @@ class ArmKinematics:
 
     def limits(self, side: str) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper position limits (n,) [rad] of ``side``'s joints."""
-        model = self._arm(side)[0]
-        return model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
+        arm = self._arm(side)
+        return arm.lo.copy(), arm.hi.copy()
 
     def nominal(self, side: str) -> np.ndarray:
         """The nominal posture (n,) [rad]: waist zero, elbow bent, hand in front."""
@@ -116,7 +130,7 @@ class ArmKinematics:
 
     def forward(self, q: np.ndarray, side: str) -> SE3:
         """``T_robot_ee`` of ``side`` at the arm configuration ``q`` (n,) [rad]."""
-        model, data, fid, _ = self._arm(side)
+        model, data, fid = self._arm(side)[:3]
         pin.framesForwardKinematics(model, data, np.asarray(q, dtype=float))
         placement = data.oMf[fid]
         return SE3(SO3(placement.rotation), placement.translation)  # pinocchio keeps R orthonormal
@@ -139,16 +153,15 @@ class ArmKinematics:
         Returns:
             The result; ``success`` is False whenever a residual exceeds its tolerance.
         """
-        model, data, fid, _ = self._arm(side)
+        model, data, fid, _, lo, hi = self._arm(side)
         target = pin.SE3(target_T_robot_ee.rotation.matrix, target_T_robot_ee.translation)
-        lo, hi = model.lowerPositionLimit, model.upperPositionLimit
         q0 = self.nominal(side) if q_init is None else np.minimum(np.maximum(np.asarray(q_init, float), lo), hi)
-        q, pos, rot, total = _dls(model, data, fid, target, q0, options)
+        q, pos, rot, total = _dls(model, data, fid, target, q0, lo, hi, options)
         attempt, rng, best = 0, None, (q, pos, rot)
         while not _within(pos, rot, options) and attempt < options.max_restarts:
             attempt += 1
             rng = rng or np.random.default_rng(options.seed)  # seeded per solve: deterministic results
-            q, pos, rot, iters = _dls(model, data, fid, target, rng.uniform(lo, hi), options)
+            q, pos, rot, iters = _dls(model, data, fid, target, rng.uniform(lo, hi), lo, hi, options)
             total += iters
             if pos + 0.1 * rot < best[1] + 0.1 * best[2]:
                 best = (q, pos, rot)
@@ -163,7 +176,8 @@ def _within(pos: float, rot: float, options: IKOptions) -> bool:
 
 
 def _dls(
-    model: pin.Model, data: pin.Data, fid: int, target: pin.SE3, q: np.ndarray, options: IKOptions
+    model: pin.Model, data: pin.Data, fid: int, target: pin.SE3, q: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+    options: IKOptions,
 ) -> tuple[np.ndarray, float, float, int]:
     """One damped-least-squares descent from ``q`` (updated in place); returns (q, position err, rotation err, iterations).
 
@@ -171,7 +185,6 @@ def _dls(
     squared residuals, an in-place damped diagonal and Eigen's Cholesky (``eigenpy.LLT``, already loaded
     with pinocchio) on the 6x6 system. The step is ``dq = A^T (A A^T + lambda I)^-1 e`` with ``A = Jlog6(iMd^-1) J_local``.
     """
-    lo, hi = model.lowerPositionLimit, model.upperPositionLimit
     pos_tol2, rot_tol2 = options.position_tolerance_m**2, options.rotation_tolerance_rad**2
     kinematics, jacobians, placement, log6, jlog6, frame_jacobian = (
         pin.forwardKinematics, pin.computeJointJacobians, pin.updateFramePlacement, pin.log6, pin.Jlog6,

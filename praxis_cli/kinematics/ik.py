@@ -9,8 +9,8 @@ configurations. Success means both residuals are under tolerance at the returned
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NamedTuple
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -179,11 +179,14 @@ def _dls(
     model: pin.Model, data: pin.Data, fid: int, target: pin.SE3, q: np.ndarray, lo: np.ndarray, hi: np.ndarray,
     options: IKOptions,
 ) -> tuple[np.ndarray, float, float, int]:
-    """One damped-least-squares descent from ``q`` (updated in place); returns (q, position err, rotation err, iterations).
+    """One damped-least-squares descent from ``q`` (updated in place).
+
+    Returns (q, position error [m], rotation error [rad], iterations).
 
     The loop is written for small per-call overhead (it runs once per keyframe, and in the 50 Hz loop):
     squared residuals, an in-place damped diagonal and Eigen's Cholesky (``eigenpy.LLT``, already loaded
-    with pinocchio) on the 6x6 system. The step is ``dq = A^T (A A^T + lambda I)^-1 e`` with ``A = Jlog6(iMd^-1) J_local``.
+    with pinocchio) on the 6x6 system. The step is ``dq = A^T (A A^T + lambda I)^-1 e`` with
+    ``A = Jlog6(iMd^-1) J_local``.
     """
     pos_tol2, rot_tol2 = options.position_tolerance_m**2, options.rotation_tolerance_rad**2
     kinematics, jacobians, placement, log6, jlog6, frame_jacobian = (

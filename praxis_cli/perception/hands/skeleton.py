@@ -54,7 +54,7 @@ _BASE_XY = {
     "ring": (0.945, 0.215),
     "pinky": (0.86, 0.405),
 }
-SPLAY_DEG = {"index": -4.0, "middle": 0.0, "ring": 4.0, "pinky": 9.0}
+SPLAY_DEG = {"index": -5.0, "middle": 0.0, "ring": 5.0, "pinky": 11.0}
 """Fixed in-palm splay of each finger [deg], positive toward the pinky side."""
 _THUMB_REST_DEG = (36.0, 18.0)  # metacarpal yaw from +x toward -y, elevation toward the palm [deg]
 _THUMB_TOWARD_PALM = (0.35, 0.55, 0.76)

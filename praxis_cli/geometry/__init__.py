@@ -1,5 +1,6 @@
-"""Geometry core: SO(3)/SE(3) value types, twists, interpolation and the sagittal mirror (numpy only)."""
+"""Geometry core: SO(3)/SE(3) value types, twists, interpolation, the sagittal mirror, pinhole cameras (numpy only)."""
 
+from praxis_cli.geometry.camera import Intrinsics
 from praxis_cli.geometry.mirror import SAGITTAL_REFLECTION, mirror_sagittal, mirror_twist
 from praxis_cli.geometry.se3 import SE3
 from praxis_cli.geometry.side import Side
@@ -8,6 +9,7 @@ from praxis_cli.geometry.twist import body_twist, body_twists, interpolate, scre
 
 __all__ = [
     "SAGITTAL_REFLECTION",
+    "Intrinsics",
     "SE3",
     "SO3",
     "Side",

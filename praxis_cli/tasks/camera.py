@@ -7,11 +7,10 @@ optical frame = d435_link o rpy(-pi/2, 0, -pi/2). Intrinsics: 640x480, fx = fy =
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from praxis_cli.geometry import SE3
+from praxis_cli.geometry.camera import Intrinsics
 from praxis_cli.robots import T_robot_camera
 
 T_ROBOT_CAMERA = T_robot_camera()
@@ -21,25 +20,7 @@ MAX_MARKER_VIEW_ANGLE_RAD = np.deg2rad(60.0)
 """Largest angle between a marker's normal and its line of sight for reliable ArUco detection."""
 
 
-@dataclass(frozen=True)
-class Intrinsics:
-    """Pinhole intrinsics of the colour stream.
-
-    Attributes:
-        width, height: image size [px].
-        fx, fy: focal lengths [px].
-        cx, cy: principal point [px].
-    """
-
-    width: int = 640
-    height: int = 480
-    fx: float = 605.0
-    fy: float = 605.0
-    cx: float = 320.0
-    cy: float = 240.0
-
-
-DEFAULT_INTRINSICS = Intrinsics()
+DEFAULT_INTRINSICS = Intrinsics(width=640, height=480, fx=605.0, fy=605.0, cx=320.0, cy=240.0)
 
 
 def project(
@@ -49,17 +30,7 @@ def project(
     intrinsics: Intrinsics = DEFAULT_INTRINSICS,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Pixel coordinates (N, 2) [px] and depths (N,) [m] of robot-frame points (N, 3) [m]."""
-    p_cam = T_robot_camera.inverse() @ np.atleast_2d(points_robot)
-    z = p_cam[:, 2]
-    safe = np.where(z > 1e-9, z, np.nan)
-    uv = np.stack(
-        [
-            intrinsics.fx * p_cam[:, 0] / safe + intrinsics.cx,
-            intrinsics.fy * p_cam[:, 1] / safe + intrinsics.cy,
-        ],
-        axis=1,
-    )
-    return uv, z
+    return intrinsics.project(T_robot_camera.inverse() @ np.atleast_2d(points_robot))
 
 
 def in_view(

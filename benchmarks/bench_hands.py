@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from praxis_cli.geometry import SO3, Side  # noqa: E402
 from praxis_cli.perception.hands import HandOptions, tracks_from_observations  # noqa: E402
-from praxis_cli.perception.hands.estimator import observe  # noqa: E402
+from praxis_cli.perception.hands.estimator import observe, with_detector_offsets  # noqa: E402
 from praxis_cli.recording import ReadOptions, open_recording  # noqa: E402
 
 
@@ -59,11 +59,14 @@ def geometry_only(seconds: float) -> None:
     clips = {s: make_clip(n, s, seed=1 + (s is Side.LEFT), gap=(n // 3, n // 3 + 8)) for s in Side}
     frames = [[c.observations[i] for c in clips.values() if c.observations[i] is not None] for i in range(n)]
     t_ns = np.arange(n) * 33_333_333
-    tracks_from_observations(frames[:30], t_ns[:30], INTRINSICS, HandOptions())  # warm up torch
-    start = time.perf_counter()
+    tracks_from_observations(frames[:30], t_ns[:30], INTRINSICS, HandOptions())  # warm up (imports)
+    start, cpu = time.perf_counter(), time.process_time()
     tracks = tracks_from_observations(frames, t_ns, INTRINSICS, HandOptions())
-    elapsed = time.perf_counter() - start
-    print(f"geometry only (sides + fit, 2 hands): {n} frames in {elapsed:.2f} s = {n / elapsed:.0f} fps")
+    elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
+    print(
+        f"geometry only (sides + fit, 2 hands): {n} frames in {elapsed:.2f} s = {n / elapsed:.0f} fps "
+        f"(CPU time {cpu:.2f} s = {n / cpu:.0f} fps; the two differ on a shared machine)"
+    )
     for side, clip in clips.items():
         _report(side.value, tracks[side], clip.T_camera_wrist, clip.angles_deg, np.ones(n, bool))
 
@@ -85,7 +88,7 @@ def _ground_truth(path: Path):
 def with_mediapipe(path: Path) -> list[str]:
     from praxis_cli.perception.hands.mediapipe_landmarker import HandLandmarker
 
-    recording, options = open_recording(path, ReadOptions()), HandOptions()
+    recording, options = open_recording(path, ReadOptions()), with_detector_offsets(HandOptions(), mediapipe=True)
     timers = {"decode": 0.0, "mediapipe": 0.0, "lift": 0.0}
     frames, t_ns = [], []
     clock = time.perf_counter()
@@ -135,6 +138,70 @@ def with_mediapipe(path: Path) -> list[str]:
     return lines
 
 
+PALM = (0, 1, 5, 9, 13, 17)  # landmarks rigid in the wrist frame: wrist, thumb CMC, the four MCPs
+
+
+def _truth_hands(path: Path) -> dict[int, list[dict]]:
+    from praxis_cli.recording.source import open_source
+
+    out: dict[int, list[dict]] = {}
+    for _, _, message in open_source(path).messages(["/praxis/ground_truth/frame"]):
+        payload = json.loads(message.data)
+        out[payload["t_ns"]] = [h for h in payload["hands"] if h["in_view"]]
+    return out
+
+
+def _offset_rows(path: Path):
+    """Per palm landmark, the linearised rows (A (2, 3), residual (2,)) of MediaPipe's keypoint against the
+    true joint + R_camera_hand @ offset, over every detection matched to a true hand."""
+    from praxis_cli.perception.hands.mediapipe_landmarker import HandLandmarker
+
+    recording, truth = open_recording(path, ReadOptions()), _truth_hands(path)
+    k = recording.intrinsics
+    rows = {n: [] for n in PALM}
+    with HandLandmarker(2) as landmarker:
+        for frame in recording.frames():
+            for hand in landmarker.detect(frame.color_rgb, frame.t_ns):
+                true = [
+                    h
+                    for h in truth.get(frame.t_ns, [])
+                    if np.mean(np.linalg.norm(hand.landmarks_px - np.array(h["landmarks_px"]), axis=1)) < 40.0
+                ]
+                if len(true) != 1:
+                    continue
+                R = SO3.from_quat_wxyz(true[0]["T_camera_wrist"]["wxyz"]).as_matrix()
+                mirror = np.diag([1.0, -1.0 if true[0]["side"] == "left" else 1.0, 1.0])
+                for n in PALM:
+                    x, y, z = true[0]["landmarks_camera_m"][n]
+                    jac = np.array([[k.fx / z, 0.0, -k.fx * x / z**2], [0.0, k.fy / z, -k.fy * y / z**2]])
+                    projected = np.array([k.fx * x / z + k.cx, k.fy * y / z + k.cy])
+                    rows[n].append((jac @ R @ mirror, hand.landmarks_px[n] - projected))
+    return rows
+
+
+def calibrate(paths: list[Path]) -> None:
+    """Print the per-landmark detector offsets (right-hand wrist frame [m]) fitted on ``paths`` (Huber)."""
+    rows = {n: [] for n in PALM}
+    for path in paths:
+        for n, r in _offset_rows(path).items():
+            rows[n] += r
+    offsets = {}
+    for n in PALM:
+        A, e = np.concatenate([a for a, _ in rows[n]]), np.concatenate([b for _, b in rows[n]])
+        x, weight = np.zeros(3), np.ones(len(e))
+        for _ in range(10):  # Huber at 6 px (a negligible ridge keeps it well posed)
+            sw = np.sqrt(weight)[:, None]
+            x = np.linalg.solve((A * sw).T @ (A * sw) + 1e-3 * np.eye(3), (A * sw).T @ (e * sw[:, 0]))
+            residual = np.abs(A @ x - e)
+            weight = np.where(residual < 6.0, 1.0, 6.0 / residual)
+        offsets[n] = np.round(x, 4).tolist()
+        print(
+            f"landmark {n:2d}: {len(e) // 2:4d} detections, offset [mm] {np.round(x * 1e3, 1)}, "
+            f"residual median {np.median(residual):.1f} px (without {np.median(np.abs(e)):.1f})"
+        )
+    print("DETECTOR_OFFSET_M rows (n: x, y, z [m]):", offsets)
+
+
 TASKS = ("hand_over", "pour_water", "pull_drawer", "open_lid", "manipulate_pipette")
 
 
@@ -149,18 +216,17 @@ def _rendered(task: str, duration: float, fps: float, seed: int) -> Path:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--demo", type=Path, nargs="*", help="demos; none given: render the five tasks")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--calibrate", type=Path, nargs="+", help="fit MediaPipe's keypoint offsets on demos")
     parser.add_argument("--synth", help="task to render with `praxis synth`")
-    parser.add_argument(
-        "--duration", type=float, default=4.0, help="[s] of the rendered demo / geometry clip"
-    )
+    parser.add_argument("--duration", type=float, default=4.0, help="[s] of the rendered demo / geometry clip")
     parser.add_argument("--fps", type=float, default=15.0)
     args = parser.parse_args()
-    if args.synth:
+    if args.calibrate:
+        calibrate(args.calibrate)
+    elif args.synth:
         with tempfile.TemporaryDirectory() as tmp:
             out = Path(tmp) / "demo.mcap"
             subprocess.run(

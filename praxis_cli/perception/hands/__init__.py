@@ -1,6 +1,6 @@
 """Hand perception: landmark tables, detectors and the 3D hand estimate (docs/HANDS.md).
 
-torch and MediaPipe are imported only when a fit or a detection runs.
+MediaPipe (and MuJoCo, for its banded Cholesky in the fit) are imported only when a detection or a fit runs.
 """
 
 from praxis_cli.perception.hands.estimator import (

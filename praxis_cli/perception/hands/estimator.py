@@ -5,6 +5,7 @@ Each is followed by the depth lift, the side assignment over the clip and the te
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
@@ -26,6 +27,13 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 MAX_RESIDUAL_PX = 20.0  # a detected frame whose fit misses the keypoints by more is not trusted
 BRIDGED_CONFIDENCE = 0.3
+
+
+def with_detector_offsets(options: HandOptions, mediapipe: bool) -> HandOptions:
+    """``options`` with ``fit.detector_offsets`` decided (if None): on for MediaPipe's keypoints."""
+    if options.fit.detector_offsets is not None:
+        return options
+    return dataclasses.replace(options, fit=dataclasses.replace(options.fit, detector_offsets=mediapipe))
 
 
 def observe(
@@ -116,7 +124,7 @@ def tracks_from_observations(
     for side, observations in sides.items():
         if any(o is not None for o in observations):
             obs = ClipObservations.stack(observations)
-            fit = fit_hand(obs, intrinsics, side, options.fit, dt_s=dt_s, seed=options.seed)
+            fit = fit_hand(obs, intrinsics, side, options.fit, dt_s=dt_s)
             tracks[side] = _track(side, t_s, obs, fit, max_gap, options.fit.pixel_sigma_px)
     if not tracks:
         raise InvalidInputError(
@@ -135,6 +143,7 @@ class MediaPipeEstimator:
         """Per-side tracks over every frame of ``recording``."""
         from praxis_cli.perception.hands.mediapipe_landmarker import HandLandmarker
 
+        options = with_detector_offsets(options, mediapipe=True)
         frames, t_ns, k = [], [], recording.intrinsics
         with HandLandmarker(2, options.min_detection_confidence, model_file=options.model_path) as landmarker:
             for frame in recording.frames():
@@ -172,6 +181,7 @@ class RecordedTrackEstimator:
         """Per-side tracks over the hand-track messages (one per color frame)."""
         topic = options.hand_track_topic
         assert topic is not None
+        options = with_detector_offsets(options, mediapipe=False)
         messages = list(read_hand_track(recording.path, topic))
         if not messages:
             raise InvalidInputError(

@@ -15,6 +15,7 @@ from praxis_cli.geometry import Side
 WRIST, INDEX_MCP, MIDDLE_MCP, PINKY_MCP = 0, 5, 9, 17
 # Distal landmarks that leave the palm plane toward the palm: thumb IP and tip, finger PIP/DIP/tips.
 _CURL_POINTS = (3, 4, 6, 7, 8, 10, 11, 12, 14, 15, 16, 18, 19, 20)
+EDGE_ON = (0.6, 0.95)  # |cos| between the across-palm axis and the view ray: full trust .. no trust
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -45,6 +46,24 @@ def chirality(landmarks: np.ndarray) -> np.ndarray:
     offsets = p[..., _CURL_POINTS, :] - p[..., WRIST : WRIST + 1, :]
     scale = np.linalg.norm(p[..., MIDDLE_MCP, :] - p[..., WRIST, :], axis=-1)
     return np.mean(np.sum(offsets * normal[..., None, :], axis=-1), axis=-1) / np.maximum(scale, 1e-9)
+
+
+def edge_on_confidence(points_camera: np.ndarray) -> np.ndarray:
+    """(...,) 0..1 trust in the palm plane of (..., 21, 3) lifted points: low for a palm seen edge-on.
+
+    With the across-palm axis (index to pinky MCP) along the view ray, which side of the palm plane is
+    palmar rests on the depths of knuckles hidden behind the index finger, and those are the occluder's:
+    on the rendered pipette demo this flipped the chirality in 80 % of the frames, all of them with the
+    axis within 35 deg of the ray (|cos| 0.83-0.93; correctly decided frames 0.37-0.79). NaN points give NaN.
+
+    Args:
+        points_camera: (..., 21, 3) points in the camera optical frame [m].
+    """
+    with np.errstate(invalid="ignore", divide="ignore"):
+        _, across = palm_axes(points_camera)
+        ray = points_camera[..., 0, :] / np.linalg.norm(points_camera[..., 0, :], axis=-1, keepdims=True)
+        edge_on = np.abs(np.sum(across * ray, axis=-1))
+    return np.clip((EDGE_ON[1] - edge_on) / (EDGE_ON[1] - EDGE_ON[0]), 0.0, 1.0)
 
 
 def side_sign(side: Side) -> float:

@@ -1,10 +1,12 @@
 """Which detection is which hand, consistently over the whole clip (no left/right swaps).
 
-MediaPipe's handedness label is unreliable on some views (and on synthetic hands), so it is only a weak
-vote. Detections are first linked into tracklets by continuity (nearest landmarks in the image, gated by the
-hand's size, across short gaps); each tracklet's side is then decided by its geometry, summed over its frames:
-the thumb side against the palmar normal (:func:`.hand_frame.chirality` of the lifted 3D points), plus the
-labels. Tracklets that overlap in time get different sides, the most certain tracklet first.
+Neither cue is reliable alone: on the rendered demos MediaPipe's handedness label is wrong in 5-45 % of
+the frames (at scores up to 0.89), and the 3D check fails on a palm seen edge-on. Detections are first linked
+into tracklets by continuity (nearest landmarks in the image, gated by the hand's size, across short gaps);
+each tracklet's side is then decided by a sum over its frames of two votes: its geometry, the thumb side
+against the palmar normal (:func:`.hand_frame.chirality` of the lifted 3D points) weighted by how far the
+palm is from edge-on (:func:`.hand_frame.edge_on_confidence`), and MediaPipe's label weighted by its log-odds.
+Tracklets that overlap in time get different sides, the most certain tracklet first.
 
 Two kinds of detection are not the demonstrator's working hands and are dropped first: a hand whose wrist
 landmark lies outside the image (a hand at the image edge, entering or resting there: its wrist, and so
@@ -21,22 +23,39 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from praxis_cli.geometry import Side
-from praxis_cli.perception.hands.hand_frame import chirality
+from praxis_cli.perception.hands.hand_frame import chirality, edge_on_confidence
 from praxis_cli.perception.hands.track import HandObservation
 
-LABEL_VOTE = 0.3  # weight of a label (times its score) against a clear geometric vote of 1
+# Vote of a label per unit of its log-odds log(score / (1 - score)), against a clear geometric vote of 1:
+# 0.35 at a score of 0.95. Wrong labels on the rendered demos had scores up to 0.89 (a vote of 0.25).
+LABEL_GAIN = 0.12
+LABEL_MAX_SCORE = 0.99  # scores are clipped here (log-odds 4.6: a vote of at most 0.55)
 CHIRALITY_SCALE = 0.08  # chirality at which the geometric vote saturates (relaxed hand: about 0.2)
 DUPLICATE_PX = 0.25  # two detections closer than this share of the hand size are one hand
+VELOCITY_FRAMES = 4  # observations a tracklet's image velocity is measured over
 WRIST = 0
 
 
-@dataclass
+@dataclass(eq=False)  # compared by identity
 class _Tracklet:
     observations: list[HandObservation] = field(default_factory=list)
 
     @property
     def last(self) -> HandObservation:
         return self.observations[-1]
+
+    def predicted_px(self, frame: int) -> np.ndarray:
+        """(21, 2) the last landmarks moved on by the tracklet's recent image velocity to ``frame`` [px].
+
+        The velocity is that of the landmarks' mean over the last ``VELOCITY_FRAMES`` observations, so two
+        hands that vanish together and cross while unseen are told apart by where they were heading.
+        """
+        first = self.observations[max(len(self.observations) - VELOCITY_FRAMES, 0)]
+        last = self.last
+        if last.frame == first.frame:
+            return last.landmarks_px
+        velocity = np.mean(last.landmarks_px - first.landmarks_px, axis=0) / (last.frame - first.frame)
+        return last.landmarks_px + velocity * (frame - last.frame)
 
     def frames(self) -> set[int]:
         return {o.frame for o in self.observations}
@@ -51,24 +70,36 @@ def _hand_size_px(observation: HandObservation) -> float:
     return max(float(np.linalg.norm(px[9] - px[0])), 10.0)
 
 
-def _distance_px(a: HandObservation, b: HandObservation) -> float:
-    d = a.landmarks_px - b.landmarks_px
+def _mean_distance_px(a: np.ndarray, b: np.ndarray) -> float:
+    """Mean distance [px] between corresponding landmarks of two (21, 2) sets."""
+    d = a - b
     return float(np.mean(np.sqrt(np.sum(d * d, axis=1))))
 
 
+def _distance_px(a: HandObservation, b: HandObservation) -> float:
+    return _mean_distance_px(a.landmarks_px, b.landmarks_px)
+
+
 def _geometric_vote(observations: Sequence[HandObservation]) -> float:
-    """Sum over frames of each frame's chirality, saturated at +-1 (frames with unknown 3D points vote 0)."""
+    """Sum over frames of each frame's chirality (saturated at +-1) times its confidence.
+
+    Frames with unknown 3D points vote 0.
+    """
     points = np.stack([o.points_camera for o in observations])
     complete = np.all(np.isfinite(points), axis=(1, 2))
     if not np.any(complete):
         return 0.0
-    return float(np.sum(np.clip(chirality(points[complete]) / CHIRALITY_SCALE, -1.0, 1.0)))
+    votes = np.clip(chirality(points[complete]) / CHIRALITY_SCALE, -1.0, 1.0)
+    return float(np.sum(votes * edge_on_confidence(points[complete])))
 
 
 def _label_vote(observation: HandObservation) -> float:
+    """The label's log-odds times ``LABEL_GAIN`` (> 0 for right)."""
     if observation.label is None:
         return 0.0
-    return LABEL_VOTE * observation.score * (1.0 if observation.label is Side.RIGHT else -1.0)
+    score = float(np.clip(observation.score, 0.5, LABEL_MAX_SCORE))
+    vote = LABEL_GAIN * np.log(score / (1.0 - score))
+    return vote if observation.label is Side.RIGHT else -vote
 
 
 def _deduplicated(observations: Sequence[HandObservation]) -> list[HandObservation]:
@@ -80,23 +111,27 @@ def _deduplicated(observations: Sequence[HandObservation]) -> list[HandObservati
 
 
 def _link(frame: Sequence[HandObservation], open_tracklets: list[_Tracklet]) -> list[tuple[int, int]]:
-    """Best gated (detection, tracklet) pairs of one frame (brute force: a frame holds few hands)."""
+    """Best gated (detection, tracklet) pairs of one frame (brute force: a frame holds few hands).
+
+    Distances are to each tracklet's predicted landmarks at the detection's frame.
+    """
+    if not frame:
+        return []
+    predicted = [t.predicted_px(frame[0].frame) for t in open_tracklets]
+    distance = np.array([[_mean_distance_px(d.landmarks_px, p) for p in predicted] for d in frame]).reshape(
+        len(frame), len(open_tracklets)
+    )
+    gate = np.array([1.5 * _hand_size_px(d) for d in frame])
     best: tuple[float, list[tuple[int, int]]] = (0.0, [])
     for perm in itertools.permutations(range(len(open_tracklets)), min(len(frame), len(open_tracklets))):
-        pairs = [
-            (d, t)
-            for d, t in enumerate(perm)
-            if _distance_px(frame[d], open_tracklets[t].last) < 1.5 * _hand_size_px(frame[d])
-        ]
-        gain = sum(1e6 - _distance_px(frame[d], open_tracklets[t].last) for d, t in pairs)
+        pairs = [(d, t) for d, t in enumerate(perm) if distance[d, t] < gate[d]]
+        gain = sum(1e6 - distance[d, t] for d, t in pairs)
         if gain > best[0]:
             best = (gain, pairs)
     return best[1]
 
 
-def tracklets(
-    frames: Sequence[Sequence[HandObservation]], max_gap_frames: int
-) -> list[list[HandObservation]]:
+def tracklets(frames: Sequence[Sequence[HandObservation]], max_gap_frames: int) -> list[list[HandObservation]]:
     """Link per-frame detections into tracklets by image continuity across gaps of <= ``max_gap_frames``."""
     done: list[_Tracklet] = []
     active: list[_Tracklet] = []

@@ -102,24 +102,27 @@ class FitOptions:
     """Settings of the temporal hand-model fit (:mod:`.fit`); weights are inverse noise scales.
 
     Attributes:
-        iterations: Adam iterations over the whole clip.
+        iterations: Most Levenberg-Marquardt steps tried over the whole clip (it stops once converged).
         pixel_sigma_px: 2D keypoint noise [px] (Huber scale).
         depth_sigma_m: Lifted 3D point noise [m] (Huber scale).
         accel_sigma_m: Wrist position second difference per frame at 30 fps [m].
         rotation_sigma: Wrist rotation-matrix second difference per frame at 30 fps (unitless ~ [rad]).
         angle_sigma_rad: Finger angle second difference per frame at 30 fps [rad].
         bone_sigma: Log-ratio spread of each bone around the reference proportions (unitless).
-        threads: Torch intra-op threads during the fit.
+        detector_offsets: Model the keypoints as the joints plus MediaPipe's calibrated offsets (its wrist
+            keypoint lies on the heel of the palm, ...; ``fit.DETECTOR_OFFSET_M``); False for keypoints at
+            the joint centres (a skeleton, another tracker); None: on for MediaPipe's detections, off for a
+            recorded hand track (:func:`.estimator.with_detector_offsets`).
     """
 
-    iterations: int = 100
+    iterations: int = 10
     pixel_sigma_px: float = 6.0
     depth_sigma_m: float = 0.008
     accel_sigma_m: float = 0.004
     rotation_sigma: float = 0.03
     angle_sigma_rad: float = 0.06
     bone_sigma: float = 0.08
-    threads: int = 1
+    detector_offsets: bool | None = None
 
 
 @dataclass(frozen=True)
@@ -138,7 +141,7 @@ class HandOptions:
             are dropped (a resting hand or a hand-like pattern) [s]; None keeps them.
         stationary_motion_px: See ``stationary_s`` [px].
         fit: Fit settings.
-        seed: Seed of every random source (torch).
+        seed: Seed for estimators with random sources (the MediaPipe + fit pipeline has none).
     """
 
     model_path: Path | None = None

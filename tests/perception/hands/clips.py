@@ -31,12 +31,18 @@ def project(points: np.ndarray, k: Intrinsics = INTRINSICS) -> np.ndarray:
     )
 
 
-def trajectory(n: int, side: Side, seed: int, dt_s: float = 1 / 30) -> tuple[np.ndarray, np.ndarray]:
-    """Smooth wrist poses (n, 4, 4) in the camera frame and angles (n, 11) [deg]."""
+EDGE_ON_RPY = (np.pi / 2, 0.0, -np.pi / 2)  # fingers up, the across-palm axis along the view ray
+FACE_ON_RPY = (0.0, 0.0, -np.pi / 2)  # fingers up, the back of the hand toward the camera
+
+
+def trajectory(
+    n: int, side: Side, seed: int, dt_s: float = 1 / 30, view_rpy: tuple[float, float, float] = EDGE_ON_RPY
+) -> tuple[np.ndarray, np.ndarray]:
+    """Smooth wrist poses (n, 4, 4) in the camera frame and angles (n, 11) [deg], about ``view_rpy``."""
     rng = np.random.default_rng(seed)
     t = np.arange(n) * dt_s
     x0 = np.array([0.08 if side is Side.RIGHT else -0.08, 0.08, 0.48])
-    base = SO3.from_rpy(*rng.uniform(-0.4, 0.4, 3)) @ SO3.from_rpy(np.pi / 2, 0.0, -np.pi / 2)
+    base = SO3.from_rpy(*rng.uniform(-0.4, 0.4, 3)) @ SO3.from_rpy(*view_rpy)
     poses = np.tile(np.eye(4), (n, 1, 1))
     freq, phase = rng.uniform(0.2, 0.6, (2, 3)), rng.uniform(0, 2 * np.pi, (2, 3))
     for i, ti in enumerate(t):
@@ -59,9 +65,10 @@ def make_clip(
     missing_rate: float = 0.05,
     gap: tuple[int, int] | None = None,
     hand_length_m: float = 0.175,
+    view_rpy: tuple[float, float, float] = EDGE_ON_RPY,
 ) -> Clip:
     rng = np.random.default_rng(seed + 100)
-    poses, angles = trajectory(n, side, seed)
+    poses, angles = trajectory(n, side, seed, view_rpy=view_rpy)
     bones = bone_lengths(hand_length_m)
     left = side is Side.LEFT
     truth = np.stack([landmarks_in_frame(T, bones, a, left=left) for T, a in zip(poses, angles, strict=True)])

@@ -6,13 +6,13 @@ import numpy as np
 
 from praxis_cli.geometry import Side
 from praxis_cli.perception.hands.sides import assign_sides
-from tests.perception.hands.clips import make_clip
+from tests.perception.hands.clips import FACE_ON_RPY, make_clip
 
 OTHER = {Side.LEFT: Side.RIGHT, Side.RIGHT: Side.LEFT}
 
 
-def _two_hands(n: int, seed: int):
-    return make_clip(n, Side.RIGHT, seed=seed), make_clip(n, Side.LEFT, seed=seed + 1)
+def _two_hands(n: int, seed: int, **kwargs):
+    return make_clip(n, Side.RIGHT, seed=seed, **kwargs), make_clip(n, Side.LEFT, seed=seed + 1, **kwargs)
 
 
 def _frames(right, left, label_of):
@@ -40,10 +40,27 @@ def test_injected_label_swaps_are_fixed() -> None:
     _check(assign_sides(frames, max_gap_frames=5), right, left)
 
 
-def test_labels_wrong_everywhere_lose_to_geometry() -> None:
-    right, left = _two_hands(40, seed=6)
+def test_labels_wrong_everywhere_lose_to_the_geometry_of_a_palm_seen_face_on() -> None:
+    right, left = _two_hands(40, seed=6, view_rpy=FACE_ON_RPY, missing_rate=0.0)
     frames = _frames(right, left, lambda i, label: OTHER[label])
     _check(assign_sides(frames, max_gap_frames=5), right, left)
+
+
+def test_a_confident_label_beats_the_geometry_of_a_palm_seen_edge_on() -> None:
+    """Regression (rendered manipulate_pipette): a right hand seen edge-on from the thumb side, its ring and
+    pinky knuckles hidden behind the index so that their depths are the occluder's and the 3D check says
+    "left"; MediaPipe says "right" at 0.9+ and is right."""
+    right = make_clip(40, Side.RIGHT, seed=13, outlier_rate=0.0, missing_rate=0.0)
+    frames = []
+    for o in right.observations:
+        points = o.points_camera.copy()
+        points[13:21, 2] -= 0.08  # ring and pinky: the occluder's depth, 8 cm nearer
+        frames.append([dataclasses.replace(o, points_camera=points, score=0.93)])
+    from praxis_cli.perception.hands.hand_frame import chirality
+
+    assert np.mean([chirality(f[0].points_camera) < 0 for f in frames]) > 0.9  # the 3D check is fooled
+    assigned = assign_sides(frames, max_gap_frames=5)
+    assert all(o is None for o in assigned[Side.LEFT])
 
 
 def test_a_hand_missing_for_a_while_keeps_its_side() -> None:
@@ -88,3 +105,27 @@ def test_a_tracklet_that_never_moves_is_dropped_and_a_moving_one_kept() -> None:
     assert sum(o is not None for o in assigned[Side.RIGHT]) == 60
     kept = assign_sides(frames, max_gap_frames=3, min_stationary_frames=None)
     assert sum(o is not None for side in Side for o in kept[side]) > 100  # both hands kept
+
+
+def test_two_hands_that_vanish_together_and_cross_unseen_keep_their_tracklets() -> None:
+    """Regression (20 s skeleton clip): both hands missed for 8 frames, during which they pass each other;
+    linking to the last seen positions swapped them, the velocity prediction does not."""
+    n, gap = 40, (20, 28)
+    clips = {
+        Side.RIGHT: make_clip(n, Side.RIGHT, seed=12, gap=gap),
+        Side.LEFT: make_clip(n, Side.LEFT, seed=13, gap=gap),
+    }
+    heading = {Side.RIGHT: 12.0, Side.LEFT: -12.0}  # [px / frame]: they cross at frame 24
+    frames: list[list] = [[] for _ in range(n)]
+    for side, clip in clips.items():
+        for i, o in enumerate(clip.observations):
+            if o is not None:
+                shift = 320.0 + heading[side] * (i - 24) - np.mean(o.landmarks_px[:, 0])
+                frames[i].append(dataclasses.replace(o, landmarks_px=o.landmarks_px + [shift, 0.0], label=None))
+    assigned = assign_sides(frames, max_gap_frames=10)
+    for side, clip in clips.items():
+        seen = [o for o in assigned[side] if o is not None]
+        assert len(seen) == n - (gap[1] - gap[0])
+        assert all(
+            np.array_equal(o.points_camera, clip.observations[o.frame].points_camera, equal_nan=True) for o in seen
+        )

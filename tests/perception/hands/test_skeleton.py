@@ -2,9 +2,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import torch
 
-from praxis_cli.perception.hands import skeleton, skeleton_torch
+from praxis_cli.perception.hands import skeleton, skeleton_batch
 from praxis_cli.synth import hand_skeleton as synth_skeleton
 
 
@@ -27,18 +26,31 @@ def test_bone_lengths_are_the_distances_between_bone_ends() -> None:
 
 
 @pytest.mark.parametrize("left", [False, True])
-def test_torch_forward_kinematics_matches_numpy(left: bool) -> None:
+def test_batched_forward_kinematics_matches_the_per_frame_skeleton(left: bool) -> None:
     rng = np.random.default_rng(4)
     angles = rng.uniform(-20.0, 100.0, (7, 11))
     bones = skeleton.bone_lengths(0.19) * rng.uniform(0.9, 1.1, 20)
-    got = skeleton_torch.landmarks_in_hand(torch.tensor(bones), torch.tensor(np.deg2rad(angles)), left=left)
+    directions, _ = skeleton_batch.bone_directions(np.deg2rad(angles), left=left)
     expected = np.stack([skeleton.landmarks_in_hand(bones, a, left=left) for a in angles])
-    np.testing.assert_allclose(got.numpy(), expected, atol=1e-12)
+    np.testing.assert_allclose(skeleton_batch.landmarks_in_hand(bones, directions), expected, atol=1e-12)
 
 
-def test_torch_axis_angle_matches_rodrigues() -> None:
+@pytest.mark.parametrize("left", [False, True])
+def test_bone_direction_derivatives_match_finite_differences(left: bool) -> None:
+    angles = np.deg2rad(np.random.default_rng(5).uniform(-20.0, 100.0, (6, 11)))
+    _, derivative = skeleton_batch.bone_directions(angles, left=left)
+    step = 1e-6
+    for k in range(11):
+        e = np.zeros(11)
+        e[k] = step
+        plus, _ = skeleton_batch.bone_directions(angles + e, left=left, derivative=False)
+        minus, _ = skeleton_batch.bone_directions(angles - e, left=left, derivative=False)
+        np.testing.assert_allclose(derivative[..., k], (plus - minus) / (2 * step), atol=1e-8)
+
+
+def test_rotation_exp_matches_rodrigues() -> None:
     from praxis_cli.geometry import SO3
 
     omega = np.array([[0.0, 0.0, 0.0], [0.3, -0.2, 0.1], [1e-7, 0.0, 0.0], [2.0, 1.0, -0.5]])
-    got = skeleton_torch.rotation_from_axis_angle(torch.tensor(omega)).numpy()
-    np.testing.assert_allclose(got, [SO3.exp(w).as_matrix() for w in omega], atol=1e-9)
+    got = skeleton_batch.rotation_exp(omega)
+    np.testing.assert_allclose(got, [SO3.exp(w).as_matrix() for w in omega], atol=1e-12)

@@ -80,7 +80,7 @@ def test_imports_point_one_way(path: Path) -> None:
     allowed = ALLOWED.get(sub, set())
     for name in _imports(ast.parse(path.read_text()), top_level_only=False):
         parts = name.split(".")
-        if parts[0] != "praxis_cli" or len(parts) < 2 or parts[1] in {sub, "errors", "atomic"}:
+        if parts[0] != "praxis_cli" or len(parts) < 2 or parts[1] in {sub, "errors", "atomic", "headless"}:
             continue
         assert "*" in allowed or parts[1] in allowed, f"{path.name} ({sub}) imports {name}"
         assert parts[1] != "cli" or sub == "cli", f"{path.name} imports the CLI"

@@ -16,7 +16,7 @@ from praxis_cli.synth.depth import d435_noise, depth_to_mm
 from praxis_cli.synth.frames import START_NS, frame_count, sample_frame
 from praxis_cli.synth.hand_skeleton import HandModel
 from praxis_cli.synth.options import SynthOptions
-from praxis_cli.synth.renderer import DemoRenderer, add_demo_elements, hand_sides, use_headless_gl
+from praxis_cli.synth.renderer import DemoRenderer, add_demo_elements, hand_sides
 
 log = logging.getLogger(__name__)
 Progress = Callable[[int, int], None]
@@ -97,7 +97,6 @@ def synthesize(task_name: str, out_path: str | Path, options: SynthOptions | Non
     from praxis_cli.recording.writer import RecordingWriter
 
     started = time.perf_counter()
-    use_headless_gl()
     options = options or SynthOptions()
     task, layout, script = prepare(task_name, options)
     _, noise_rng = rngs(options.seed)

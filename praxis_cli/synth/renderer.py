@@ -2,12 +2,11 @@
 
 Kinematic only: per frame the hands' mocap bodies, the loose objects' free joints and the hand-driven
 joints are set, then ``mj_forward`` places everything; no physics is stepped. ``mujoco`` is imported
-lazily; set ``MUJOCO_GL=egl`` for headless machines (done here when unset).
+lazily; headless machines use EGL (``praxis_cli.headless``, applied when praxis is imported).
 """
 
 from __future__ import annotations
 
-import os
 
 import numpy as np
 
@@ -43,11 +42,6 @@ def add_demo_elements(spec, sides, model: HandModel, intrinsics, *, skin_tone: s
     return {Side(s): add_hand(spec, model, Side(s).value, skin_rgb=SKIN_TONES[skin_tone]) for s in sides}
 
 
-def use_headless_gl() -> None:
-    """Select EGL for MuJoCo's offscreen rendering unless ``MUJOCO_GL`` is set (before ``import mujoco``)."""
-    os.environ.setdefault("MUJOCO_GL", "egl")
-
-
 class DemoRenderer:
     """Renders frames of one scene; use as a context manager.
 
@@ -63,7 +57,6 @@ class DemoRenderer:
         self._mj = None
 
     def __enter__(self) -> DemoRenderer:
-        use_headless_gl()
         import mujoco
 
         model = self._spec.compile()
@@ -147,7 +140,6 @@ def hand_sides(script) -> tuple[Side, ...]:
 
 def plain_table_scene():
     """A bare scene (floor, light grey table 0.75 m high in front of the robot) for hand-only renders."""
-    use_headless_gl()
     import mujoco
 
     spec = mujoco.MjSpec()

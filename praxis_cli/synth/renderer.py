@@ -7,7 +7,6 @@ lazily; headless machines use EGL (``praxis_cli.headless``, applied when praxis 
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from praxis_cli.geometry import Side

@@ -6,33 +6,17 @@ Compile never reads these topics; this stands in for the hand estimator (``estim
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from mcap.reader import make_reader
 
 from praxis_cli.geometry import SE3, Side
+from praxis_cli.perception.hands.track import HandTrack
 
 FRAME_TOPIC = "/praxis/ground_truth/frame"
 EVENTS_TOPIC = "/praxis/ground_truth/events"
 STEPS_TOPIC = "/praxis/ground_truth/steps"
-
-
-@dataclass(frozen=True)
-class GtHandTrack:
-    """The HandTrack fields of COMPILE_INTERFACE.md, filled from ground truth."""
-
-    side: Side
-    t_s: np.ndarray
-    frame_index: np.ndarray
-    detected: np.ndarray
-    valid: np.ndarray
-    T_camera_wrist: np.ndarray
-    landmarks_camera: np.ndarray
-    angles_deg: np.ndarray
-    confidence: np.ndarray
-    bone_lengths_m: np.ndarray
 
 
 def _pose(d: dict) -> np.ndarray:
@@ -49,7 +33,7 @@ def read_ground_truth(path: str | Path) -> dict:
     return out
 
 
-def tracks_from_ground_truth(gt: dict, *, require_in_view: bool = True) -> dict[Side, GtHandTrack]:
+def tracks_from_ground_truth(gt: dict, *, require_in_view: bool = True) -> dict[Side, HandTrack]:
     """Per side, a track over every frame (valid where the hand exists and is in view)."""
     frames = gt["frames"]
     n = len(frames)
@@ -67,7 +51,7 @@ def tracks_from_ground_truth(gt: dict, *, require_in_view: bool = True) -> dict[
                         True,
                     )
         if ok.any():
-            out[side] = GtHandTrack(
+            out[side] = HandTrack(
                 side,
                 np.array([f["t_s"] for f in frames]),
                 np.array([f["frame"] for f in frames]),
@@ -88,7 +72,7 @@ class GroundTruthEstimator:
     def __init__(self, path: str | Path, read_frames: bool = True) -> None:
         self.path, self.read_frames = Path(path), read_frames
 
-    def estimate(self, recording, options) -> dict[Side, GtHandTrack]:  # noqa: ANN001 - interface
+    def estimate(self, recording, options) -> dict[Side, HandTrack]:  # noqa: ANN001 - interface
         if self.read_frames:
             for _ in recording.frames():
                 pass

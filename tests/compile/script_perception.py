@@ -8,30 +8,13 @@ the geometry of compile (events, keyframes, steps, verification) from perception
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from praxis_cli.compile.perceive import DEPTH_CELL_PX, Perception
 from praxis_cli.geometry import Side
+from praxis_cli.perception.hands.track import HandTrack
 from praxis_cli.perception.objects import ObjectObservations
 from praxis_cli.recording.types import Intrinsics
-
-
-@dataclass(frozen=True)
-class ScriptTrack:
-    """The HandTrack fields of COMPILE_INTERFACE.md, sampled from a script."""
-
-    side: Side
-    t_s: np.ndarray
-    frame_index: np.ndarray
-    detected: np.ndarray
-    valid: np.ndarray
-    T_camera_wrist: np.ndarray
-    landmarks_camera: np.ndarray
-    angles_deg: np.ndarray
-    confidence: np.ndarray
-    bone_lengths_m: np.ndarray
 
 
 def _in_image(p_camera: np.ndarray, width: int = 640, height: int = 480, f: float = 605.0) -> np.ndarray:
@@ -56,7 +39,7 @@ def script_perception(task_name: str, fps: float = 15.0, speed: float = 1.0) -> 
         states = [hand_state_at(waypoints, float(ti)) for ti in t]
         T = np.stack([T_camera_robot @ s[0].as_matrix() for s in states])
         seen = _in_image(T[:, :3, 3])
-        hands[Side(side)] = ScriptTrack(
+        hands[Side(side)] = HandTrack(
             Side(side),
             t,
             np.arange(n),

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -41,14 +41,41 @@ class ArmResult:
 
 
 def arm_trajectory(track: Any, T_robot_camera: np.ndarray, options: CompileOptions) -> ArmTrajectory:
-    """The EE trajectory, retargeted angles and motor commands over the valid frames of a hand track."""
+    """The EE trajectory, retargeted angles and motor commands over the valid frames of a hand track.
+
+    Gaps (the hand out of view) across which a motor command changes by more than ``options.max_motor_step``
+    are bridged with interpolated samples (see :func:`gap_bridges`), so keyframes can split the change.
+    """
     valid = np.asarray(track.valid, dtype=bool)
+    t_all, f_all = np.asarray(track.t_s, dtype=float), np.asarray(track.frame_index, dtype=int)
     angles = retarget.retarget_angles(np.asarray(track.angles_deg)[valid], options.hand_limits)
-    return ArmTrajectory(
-        side=Side(track.side).value, t_s=np.asarray(track.t_s, dtype=float)[valid],
-        frame_index=np.asarray(track.frame_index, dtype=int)[valid],
-        T_robot_ee=ee_poses(T_robot_camera, np.asarray(track.T_camera_wrist)[valid]),
-        angles_deg=angles, motors=retarget.motor_commands(angles, options.hand_limits))
+    T = ee_poses(T_robot_camera, np.asarray(track.T_camera_wrist)[valid])
+    rows = np.flatnonzero(valid)
+    motors = retarget.motor_commands(angles, options.hand_limits)
+    for a, inner in reversed(gap_bridges(rows, motors, options.max_motor_step)):
+        s = (t_all[inner] - t_all[rows[a]]) / (t_all[rows[a + 1]] - t_all[rows[a]])
+        ends = np.repeat(T[a:a + 2][None], len(s), axis=0)
+        T = np.insert(T, a + 1, se3_batch.interpolate(ends[:, 0], ends[:, 1], s), axis=0)
+        angles = np.insert(angles, a + 1, angles[a] + s[:, None] * (angles[a + 1] - angles[a]), axis=0)
+        rows = np.insert(rows, a + 1, inner)
+    return ArmTrajectory(side=Side(track.side).value, t_s=t_all[rows], frame_index=f_all[rows], T_robot_ee=T,
+                         angles_deg=angles, motors=retarget.motor_commands(angles, options.hand_limits))
+
+
+def gap_bridges(rows: np.ndarray, motors: np.ndarray, max_step: int) -> list[tuple[int, np.ndarray]]:
+    """Where to bridge: (sample a, track rows strictly between samples a and a + 1), in sample order.
+
+    A gap between consecutive samples gets ``ceil(jump / (0.8 max_step)) - 1`` evenly spaced rows (as many as
+    the gap holds) when its largest motor-command jump exceeds ``max_step``.
+    """
+    out = []
+    for a in np.flatnonzero(np.diff(rows) > 1):
+        jump = float(np.max(np.abs(motors[a + 1] - motors[a])))
+        if jump > max_step:
+            n = min(int(np.ceil(jump / (0.8 * max_step))) - 1, int(rows[a + 1] - rows[a]) - 1)
+            inner = np.unique(np.round(np.linspace(rows[a], rows[a + 1], n + 2)[1:-1]).astype(int))
+            out.append((int(a), inner))
+    return out
 
 
 def arm_keyframes(traj: ArmTrajectory, points: Mapping[str, np.ndarray], options: CompileOptions) -> ArmResult:
@@ -62,7 +89,8 @@ def arm_keyframes(traj: ArmTrajectory, points: Mapping[str, np.ndarray], options
     interactions += [ev.Event(i, "closure_change") for a, b, _ in presses for i in (a, b)]
     _, smooth = smoothed_magnitude(traj.T_robot_ee, traj.t_s, options.keyframes)
     interactions += ev.motion_events(smooth, options.events)
-    selection = select_keyframes(traj.T_robot_ee, traj.t_s, interactions, options.keyframes, traj.motors)
+    selection = select_keyframes(traj.T_robot_ee, traj.t_s, interactions, options.keyframes, traj.motors,
+                                 options.max_motor_step)
     return ArmResult(traj, selection, closure, tuple(sorted([*grasps, *presses])))
 
 
@@ -102,9 +130,47 @@ def _reference(step_name: str, side: str, t_s: float, arm: ArmResult, palm: np.n
     return min(names, key=lambda n: float(np.linalg.norm(poses[n][:3, 3] - palm)))
 
 
+def _held(arm: ArmResult, index: int) -> dict[str, tuple[int, int | None]]:
+    """Objects this arm holds at sample ``index`` -> frames of their contact and release (None: never)."""
+    held: dict[str, tuple[int, int | None]] = {}
+    events = sorted(arm.selection.events, key=lambda e: e.index)
+    for e in events:
+        if e.index > index:
+            break
+        if e.kind == "contact" and e.object:
+            release = next((int(arm.trajectory.frame_index[r.index]) for r in events
+                            if r.index > e.index and r.kind == "release" and r.object == e.object), None)
+            held[e.object] = (int(arm.trajectory.frame_index[e.index]), release)
+        elif e.kind == "release" and e.object:
+            held.pop(e.object, None)
+    return held
+
+
+def _ee_at_frame(traj: ArmTrajectory, frame: int) -> np.ndarray | None:
+    """The arm's EE pose (4, 4) at a recording frame, when the trajectory has a sample there."""
+    i = int(np.searchsorted(traj.frame_index, frame))
+    return traj.T_robot_ee[i] if i < len(traj) and traj.frame_index[i] == frame else None
+
+
+def _at_frame(arm: ArmResult, frame: int) -> int:
+    """The sample index of ``arm`` at or just before a recording frame (0 before its first sample)."""
+    return max(int(np.searchsorted(arm.trajectory.frame_index, frame, side="right")) - 1, 0)
+
+
+def _carried(poses: dict[str, np.ndarray], frame: int, arms: Sequence[ArmResult],
+             observations: ObjectObservations, T_robot_camera: np.ndarray) -> dict[str, np.ndarray]:
+    """``poses`` with the objects each arm holds at ``frame`` carried with that hand (objects.carried_poses)."""
+    for a in arms:
+        held = _held(a, _at_frame(a, frame))
+        poses = obj.carried_poses(poses, held, observations, frame, lambda f, a=a: _ee_at_frame(a.trajectory, f),
+                                  T_robot_camera)
+    return poses
+
+
 def draft_keyframes(side: str, arm: ArmResult, task: Any, starts: tuple[float, ...],
-                    observations: ObjectObservations, T_robot_camera: np.ndarray) -> list[Keyframe]:
-    """Schema keyframes of one arm (no verification yet)."""
+                    observations: ObjectObservations, T_robot_camera: np.ndarray,
+                    others: Sequence[ArmResult] = ()) -> list[Keyframe]:
+    """Schema keyframes of one arm (no verification yet); ``others``: the other arms, for what they hold."""
     names = [s.name for s in task.steps]
     bounds = (0.0, *starts, np.inf)
     traj, out = arm.trajectory, []
@@ -112,6 +178,7 @@ def draft_keyframes(side: str, arm: ArmResult, task: Any, starts: tuple[float, .
         t = float(traj.t_s[e.index])
         k = int(np.searchsorted(np.asarray(starts), t + 1e-9, side="right"))
         poses = obj.poses_at(observations, int(traj.frame_index[e.index]), T_robot_camera)
+        poses = _carried(poses, int(traj.frame_index[e.index]), (arm, *others), observations, T_robot_camera)
         T_ee = traj.T_robot_ee[e.index]
         palm = palm_points(T_ee[None], ev.PALM_IN_HAND_M)[0]
         ref = _reference(names[k], side, t, arm, palm, poses, task, (bounds[k], bounds[k + 1]))

@@ -50,6 +50,61 @@ def poses_at(observations: ObjectObservations, frame: int, T_robot_camera: np.nd
     return out
 
 
+def carried_poses(poses: dict[str, np.ndarray], held: dict[str, tuple[int, int | None]],
+                  observations: ObjectObservations,
+                  frame: int, ee_at_frame: Any, T_robot_camera: np.ndarray,
+                  max_age_frames: int = 2, max_error_m: float = 0.03) -> dict[str, np.ndarray]:
+    """``poses`` with each held object whose last sighting is stale moved rigidly with the hand.
+
+    A held object out of view (or its marker covered) would keep its nearest observation, from before the
+    hand moved it. For an object in ``held`` (name -> frames of its contact and of its release, None if never
+    released) not seen within ``max_age_frames``,
+    ``T_robot_object = T_ee(frame) @ T_ee(ref)^-1 @ T_robot_object(ref)``: ``ref`` is its sighting nearest to
+    ``frame`` since the contact where the hand has a pose (``ee_at_frame(f) -> (4, 4) or None``), else the
+    contact frame itself with the object where it was last seen before (it rests until grasped). The carry
+    is used only when it predicts the object's next sighting after ``frame`` within ``max_error_m``, with the
+    hand's pose at that sighting or, when that is after the release, at the release (the object rests where
+    it was let go). The recording is offline: a wrong grasp, a flipped hand frame or a missed release shows.
+    """
+    out = dict(poses)
+    T_now = ee_at_frame(frame)
+    for name in sorted(set(held) & set(poses)):
+        seen = observations.frames[name]
+        if T_now is None or np.min(np.abs(seen - frame)) <= max_age_frames:
+            continue
+        contact, release = held[name]
+        during = [int(i) for i in np.flatnonzero((seen >= contact) & (seen <= frame))[::-1]
+                  if ee_at_frame(int(seen[i])) is not None]
+        if during:
+            ref, T_obj = int(seen[during[0]]), T_robot_camera @ observations.T_camera_object[name][during[0]]
+        else:
+            before = np.flatnonzero(seen <= contact)
+            k = int(before[-1]) if len(before) else 0
+            ref, T_obj = contact, T_robot_camera @ observations.T_camera_object[name][k]
+        T_ref = ee_at_frame(ref)
+        if T_ref is not None and _confirmed(name, T_ref, T_obj, frame, release, observations, ee_at_frame,
+                                            T_robot_camera, max_error_m):
+            out[name] = T_now @ np.linalg.inv(T_ref) @ T_obj
+    return out
+
+
+def _confirmed(name: str, T_ref: np.ndarray, T_obj: np.ndarray, frame: int, release: int | None,
+               observations: ObjectObservations, ee_at_frame: Any, T_robot_camera: np.ndarray,
+               max_error_m: float) -> bool:
+    """Whether carrying ``T_obj`` with the hand from ``T_ref`` predicts the next sighting after ``frame``."""
+    seen = observations.frames[name]
+    later = np.flatnonzero(seen > frame)
+    if len(later) == 0:
+        return False
+    i = int(later[0])
+    T_then = ee_at_frame(int(seen[i]) if release is None else min(int(seen[i]), release))
+    if T_then is None:
+        return False
+    predicted = T_then @ np.linalg.inv(T_ref) @ T_obj
+    observed = T_robot_camera @ observations.T_camera_object[name][i]
+    return float(np.linalg.norm(predicted[:3, 3] - observed[:3, 3])) <= max_error_m
+
+
 def relative_pose(T_robot_object: np.ndarray, T_robot_ee: np.ndarray) -> np.ndarray:
     """The paper's Delta T = T_o^-1 T_a: the EE pose in the object frame (4, 4)."""
     return np.linalg.inv(T_robot_object) @ T_robot_ee

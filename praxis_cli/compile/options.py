@@ -27,6 +27,8 @@ class CompileOptions:
         max_depth_missing: Largest fraction of detected frames with no depth at the wrist (0..1).
         max_track_jumps: Largest fraction of frames where a wrist jumps more than ``jump_m`` (a side swap).
         jump_m: Wrist displacement between consecutive frames that counts as a jump [m].
+        max_motor_step: Largest motor-command change between consecutive keyframes the compile produces
+            (below verification's 400, so a repaired neighbour keeps within it).
         hand_limits: Revo2 joint-limit set for retargeting and motor commands.
         keyframes, events, repair: Stage settings.
     """
@@ -42,6 +44,7 @@ class CompileOptions:
     max_depth_missing: float = 0.5
     max_track_jumps: float = 0.05
     jump_m: float = 0.25
+    max_motor_step: int = 350
     hand_limits: Revo2LimitSet = Revo2LimitSet.DESCRIPTION
     keyframes: KeyframeOptions = field(default_factory=KeyframeOptions)
     events: EventOptions = field(default_factory=EventOptions)
@@ -59,6 +62,7 @@ class CompileOptions:
             "seed": self.seed,
             "min_detection_rate": self.min_detection_rate,
             "max_depth_missing": self.max_depth_missing,
+            "max_motor_step": self.max_motor_step,
             "hand_limits": self.hand_limits.value,
         }
         for prefix, group in (("keyframes", self.keyframes), ("events", self.events), ("repair", self.repair)):

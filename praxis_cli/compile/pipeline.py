@@ -88,7 +88,8 @@ def compile_perception(task: Any, perception: Perception, options: CompileOption
         arms[side] = assemble.arm_keyframes(traj, points, options)
     t_end = max(float(t.t_s[-1]) for t in trajs.values())
     starts = assemble.step_starts(task, arms, t_end, options)
-    keyframes = {side: assemble.draft_keyframes(side, a, task, starts, perception.objects, perception.T_robot_camera)
+    keyframes = {side: assemble.draft_keyframes(side, a, task, starts, perception.objects, perception.T_robot_camera,
+                                                [b for other, b in arms.items() if other != side])
                  for side, a in arms.items()}
     skill = SkillV1(task=task.name, steps=[Step(name=s.name, arm=s.arm) for s in task.steps],
                     provenance=provenance, robot=Robot(model=ROBOT_MODEL_ID, hand_limits=options.hand_limits.value),

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from praxis_cli.compile.hand_steps import restore_skill_hand_steps
 from praxis_cli.geometry import SE3
 from praxis_cli.kinematics.collision import SelfCollisionChecker
 from praxis_cli.kinematics.ik import ArmKinematics, IKOptions
@@ -51,13 +52,14 @@ class RepairOptions:
 
 @dataclass(frozen=True)
 class Dropped:
-    """A keyframe removed by verification: arm, time [s], frame index, step and why."""
+    """A keyframe removed by verification: arm, time [s], frame index, step, why, and the keyframe itself."""
 
     side: str
     t_s: float
     frame_index: int
     step: str
     reasons: tuple[str, ...]
+    keyframe: Keyframe | None = None
 
 
 @dataclass(frozen=True)
@@ -184,7 +186,7 @@ def _repair_round(skill: SkillV1, report: SkillReport, kin, checker, options) ->
             base = _context(skill, report, side, kf.t_s, kin)
             fix = repair_keyframe(kf, side, base, kin, checker, options, np.asarray(r.q_arm))
             if fix is None:
-                dropped.append(Dropped(side, kf.t_s, kf.frame_index, kf.step, r.reasons))
+                dropped.append(Dropped(side, kf.t_s, kf.frame_index, kf.step, r.reasons, kf))
             else:
                 arms[side].append(_moved(kf, *fix, kin.joint_names(side), r.reasons))
                 repaired += 1
@@ -214,10 +216,33 @@ def _drop_failing(skill: SkillV1, report: SkillReport) -> tuple[SkillV1, list[Dr
         for k, kf in enumerate(getattr(skill.arms, side)):
             r = results[(side, k)]
             if _arm_failed(r):
-                dropped.append(Dropped(side, kf.t_s, kf.frame_index, kf.step, r.reasons))
+                dropped.append(Dropped(side, kf.t_s, kf.frame_index, kf.step, r.reasons, kf))
             else:
                 arms[side].append(kf)
     return skill.model_copy(update={"arms": skill.arms.model_copy(update=arms)}), dropped
+
+
+def _restore_hand_steps(skill: SkillV1, report: SkillReport, dropped: list[Dropped], check: CheckOptions,
+                        kin, checker) -> tuple[SkillV1, SkillReport, list[Dropped]]:
+    """Dropped keyframes back as hand-only keyframes where the hand would step too far (compile/hand_steps.py).
+
+    A restored keyframe that fails its arm checks (e.g. a collision with the other arm) is dropped again.
+    """
+    pool = {side: [d.keyframe for d in dropped if d.side == side and d.keyframe is not None]
+            for side in ("left", "right")}
+    restored = restore_skill_hand_steps(skill, pool, check.max_motor_step)
+    if restored == skill:
+        return skill, report, dropped
+    report = check_skill(restored, options=check, kin=kin, checker=checker)
+    restored, again = _drop_failing(restored, report)
+    if again:
+        report = check_skill(restored, options=check, kin=kin, checker=checker)
+    kept = {(side, kf.t_s) for side in ("left", "right") for kf in getattr(restored.arms, side)}
+    out: dict[tuple[str, float], Dropped] = {}
+    for d in [*dropped, *again]:
+        if (d.side, d.t_s) not in kept:
+            out.setdefault((d.side, d.t_s), d)
+    return restored, report, sorted(out.values(), key=lambda d: (d.side, d.t_s))
 
 
 def verify_and_repair(skill: SkillV1, options: RepairOptions = RepairOptions(),
@@ -245,6 +270,7 @@ def verify_and_repair(skill: SkillV1, options: RepairOptions = RepairOptions(),
         skill, more = _drop_failing(skill, report)
         dropped += more
         report = check_skill(skill, options=check, kin=kin, checker=checker)
+    skill, report, dropped = _restore_hand_steps(skill, report, dropped, check, kin, checker)
     arms = {side: [_record(kf, r) for kf, r in zip(getattr(skill.arms, side),
                                                    [r for r in report.keyframes if r.side == side], strict=True)]
             for side in ("left", "right")}

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from praxis_cli.compile import se3_batch
 from praxis_cli.compile.repair import VerifiedSkill
 from praxis_cli.geometry import Side
 from praxis_cli.schema import write_atomic
@@ -41,6 +42,7 @@ def _arm_doc(side: str, arm: Any, skill_keyframes: list) -> dict[str, Any]:
         "twist_magnitude": _r(sel.magnitude),
         "twist_magnitude_smooth": _r(sel.magnitude_smooth),
         "wrist_xyz": _r(traj.T_robot_ee[:, :3, 3]),
+        "wrist_rotvec": _r(se3_batch.so3_log(traj.T_robot_ee[:, :3, :3])),
         "closure": _r(arm.closure),
         "selected": [
             {

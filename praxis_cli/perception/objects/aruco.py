@@ -13,6 +13,8 @@ import numpy as np
 
 DEPTH_WINDOW_PX = 2
 MAX_DEPTH_CORRECTION = 0.15
+MAX_DEPTH_DISAGREEMENT = 0.01
+"""Largest spread of measured-to-plane depth ratios over a marker's 5 samples (a finger over a corner)."""
 """Largest relative change of the marker distance that depth may make (else PnP is kept)."""
 
 
@@ -64,6 +66,66 @@ def marker_pose(corners_px: np.ndarray, size_m: float, K: np.ndarray, distortion
     return T
 
 
+def marker_pose_candidates(corners_px: np.ndarray, size_m: float, K: np.ndarray,
+                           distortion: np.ndarray) -> list[np.ndarray]:
+    """Both IPPE_SQUARE solutions ``T_camera_marker`` (4, 4), best reprojection first (the planar ambiguity)."""
+    import cv2
+
+    n, rvecs, tvecs, _ = cv2.solvePnPGeneric(marker_object_points(size_m), corners_px.reshape(4, 1, 2), K,
+                                             distortion, flags=cv2.SOLVEPNP_IPPE_SQUARE)
+    out = []
+    for rvec, tvec in zip(rvecs[:n], tvecs[:n], strict=True):
+        if tvec[2, 0] > 0:
+            T = np.eye(4)
+            T[:3, :3] = cv2.Rodrigues(rvec)[0]
+            T[:3, 3] = tvec.ravel()
+            out.append(T)
+    return out
+
+
+def _depth_ratios(T_camera_marker: np.ndarray, corners_px: np.ndarray, depth_mm: np.ndarray,
+                  K: np.ndarray) -> np.ndarray:
+    """Measured depth / PnP plane depth at the marker centre and 4 inner points (NaN where no depth)."""
+    centre = corners_px.mean(axis=0)
+    samples = np.vstack([centre, centre + 0.5 * (corners_px - centre)])
+    measured = np.array([_depth_at(depth_mm, u, v) for u, v in samples])
+    rays = np.linalg.solve(K, np.vstack([samples.T, np.ones(len(samples))])).T  # (5, 3), z = 1
+    normal, origin = T_camera_marker[:3, 2], T_camera_marker[:3, 3]
+    plane_z = (normal @ origin) / (rays @ normal)
+    return np.where(plane_z > 0, measured / np.where(plane_z > 0, plane_z, 1.0), np.nan)
+
+
+def depth_disagreement(T_camera_marker: np.ndarray, corners_px: np.ndarray, depth_mm: np.ndarray,
+                       K: np.ndarray) -> float:
+    """Spread (max |ratio - median|) of the measured-to-plane depth ratios; NaN with < 3 depth samples.
+
+    A wrong marker tilt (a corner covered by a finger, the planar ambiguity) makes the measured surface
+    disagree with the PnP plane; a scale error alone does not (``refine_with_depth`` corrects that).
+    """
+    r = _depth_ratios(T_camera_marker, corners_px, depth_mm, K)
+    r = r[np.isfinite(r)]
+    return float(np.max(np.abs(r - np.median(r)))) if len(r) >= 3 else float("nan")
+
+
+def marker_pose_with_depth(corners_px: np.ndarray, size_m: float, K: np.ndarray, distortion: np.ndarray,
+                           depth_mm: np.ndarray | None) -> np.ndarray | None:
+    """The marker pose the depth image agrees with, depth-refined; None when neither candidate agrees.
+
+    Of the two IPPE solutions the one with the smaller :func:`depth_disagreement` is kept if that is below
+    ``MAX_DEPTH_DISAGREEMENT``; without depth (or fewer than 3 depth samples) the best-reprojecting one.
+    """
+    candidates = marker_pose_candidates(corners_px, size_m, K, distortion)
+    if not candidates or depth_mm is None:
+        return candidates[0] if candidates else None
+    spread = [depth_disagreement(T, corners_px, depth_mm, K) for T in candidates]
+    if all(np.isnan(spread)):
+        return candidates[0]
+    best = int(np.nanargmin(spread))
+    if spread[best] > MAX_DEPTH_DISAGREEMENT:
+        return None
+    return refine_with_depth(candidates[best], corners_px, depth_mm, K)
+
+
 def _depth_at(depth_mm: np.ndarray, u: float, v: float) -> float:
     """Median valid depth [m] in a small window around pixel (u, v); NaN when none."""
     h, w = depth_mm.shape
@@ -90,16 +152,11 @@ def refine_with_depth(
         depth_mm: (H, W) depth aligned to colour [mm], 0 = none.
         K: (3, 3) camera matrix [px].
     """
-    centre = corners_px.mean(axis=0)
-    samples = np.vstack([centre, centre + 0.5 * (corners_px - centre)])
-    measured = np.array([_depth_at(depth_mm, u, v) for u, v in samples])
-    rays = np.linalg.solve(K, np.vstack([samples.T, np.ones(len(samples))])).T  # (5, 3), z = 1
-    normal, origin = T_camera_marker[:3, 2], T_camera_marker[:3, 3]
-    plane_z = (normal @ origin) / (rays @ normal)
-    ok = np.isfinite(measured) & (plane_z > 0)
-    if np.count_nonzero(ok) < 3:
+    ratios = _depth_ratios(T_camera_marker, corners_px, depth_mm, K)
+    ratios = ratios[np.isfinite(ratios)]
+    if len(ratios) < 3:
         return T_camera_marker
-    ratio = float(np.median(measured[ok] / plane_z[ok]))
+    ratio = float(np.median(ratios))
     if abs(ratio - 1.0) > MAX_DEPTH_CORRECTION:
         return T_camera_marker
     out = np.array(T_camera_marker, dtype=float)

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from praxis_cli.perception.objects.aruco import detect_markers, make_detector, marker_pose, refine_with_depth
+from praxis_cli.perception.objects.aruco import detect_markers, make_detector, marker_pose, marker_pose_with_depth
 
 
 @dataclass(frozen=True)
@@ -121,10 +121,9 @@ class ObjectTracker:
         self._counts.append(count)
 
     def _marker_pose(self, corners: np.ndarray, spec: MarkerSpec, depth_mm: np.ndarray | None) -> np.ndarray | None:
-        T = marker_pose(corners, spec.size_m, self._K, self._dist)
-        if T is not None and self._use_depth and depth_mm is not None:
-            T = refine_with_depth(T, corners, depth_mm, self._K)
-        return T
+        if self._use_depth and depth_mm is not None:
+            return marker_pose_with_depth(corners, spec.size_m, self._K, self._dist, depth_mm)
+        return marker_pose(corners, spec.size_m, self._K, self._dist)
 
     def result(self) -> ObjectObservations:
         """The observations so far."""

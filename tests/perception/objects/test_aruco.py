@@ -46,3 +46,26 @@ def test_pnp_recovers_a_known_marker_pose_and_depth_refines_it() -> None:
         assert np.degrees(angle) < 2.0
     assert np.linalg.norm(obs.T_camera_object["box"][1][:3, 3] - expected[:3, 3]) < 0.003
     assert marker_object_points(0.05).shape == (4, 3)
+
+
+def _plane_depth(T_camera_plane: np.ndarray) -> np.ndarray:
+    """(480, 640) uint16 depth [mm] of the plane z = 0 of ``T_camera_plane``."""
+    u, v = np.meshgrid(np.arange(640.0), np.arange(480.0))
+    rays = np.stack([(u - K[0, 2]) / K[0, 0], (v - K[1, 2]) / K[1, 1], np.ones_like(u)], axis=-1)
+    n, o = T_camera_plane[:3, 2], T_camera_plane[:3, 3]
+    return np.round(1000 * (n @ o) / (rays @ n)).astype(np.uint16)
+
+
+def test_depth_picks_the_ippe_solution_the_surface_agrees_with_and_rejects_a_disagreeing_one() -> None:
+    from praxis_cli.perception.objects.aruco import marker_pose_candidates, marker_pose_with_depth
+
+    T = SE3.from_rpy_xyz((np.pi + 0.3, 0.1, 0.0), (0.02, 0.0, 0.6)).as_matrix()
+    p = (T[:3, :3] @ marker_object_points(0.03).T).T + T[:3, 3]
+    corners = (K @ p.T).T[:, :2] / p[:, 2:]
+    candidates = marker_pose_candidates(corners, 0.03, K, np.zeros(5))
+    assert len(candidates) == 2
+    for depth_of in candidates:
+        chosen = marker_pose_with_depth(corners, 0.03, K, np.zeros(5), _plane_depth(depth_of))
+        assert chosen is not None and np.allclose(chosen[:3, :3], depth_of[:3, :3], atol=1e-6)
+    tilted = T @ SE3.from_rpy_xyz((0.0, 1.0, 0.0), (0.0, 0.0, 0.0)).as_matrix()  # ratios spread ~2 %
+    assert marker_pose_with_depth(corners, 0.03, K, np.zeros(5), _plane_depth(tilted)) is None

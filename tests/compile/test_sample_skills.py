@@ -1,0 +1,62 @@
+"""The committed skills/ (scripts/make_sample_skills.py): each validates, covers its task's arms, regenerates."""
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+from praxis_cli.cli.app import main as praxis
+from praxis_cli.schema import load_skill
+from praxis_cli.tasks import get_task
+
+ROOT = Path(__file__).resolve().parents[2]
+SKILLS = sorted((ROOT / "skills").glob("*.skill.json"))
+ARM_SIDES = {"L": ("left",), "R": ("right",), "both": ("left", "right")}
+# Arms the default compile cannot see in a sample demo today (docs/COMPILE.md, "Sample skills"): MediaPipe
+# finds the hand in too few frames (below CompileOptions.min_detection_rate), so the arm is left out.
+KNOWN_MISSING_ARMS = {
+    ("hand_over", "left"): "left hand detected in 18% of the frames (floor 20%)",
+    ("pour_water", "right"): "right hand detected in 14% of the frames (fully visible in 8%)",
+    ("pull_drawer", "left"): "left hand detected in 10% of the frames (fully visible in 12%)",
+}
+REGENERATED = "pour_water"  # the fastest sample to compile
+
+
+def _script():
+    spec = importlib.util.spec_from_file_location("make_sample_skills", ROOT / "scripts" / "make_sample_skills.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _task_sides(task_name: str) -> set[str]:
+    return {side for step in get_task(task_name).steps for side in ARM_SIDES[step.arm]}
+
+
+def test_there_is_a_skill_per_sample_task_the_script_knows():
+    assert SKILLS, "skills/ holds no *.skill.json"
+    assert {p.name.removesuffix(".skill.json") for p in SKILLS} <= set(_script().TASKS)
+
+
+@pytest.mark.parametrize("path", SKILLS, ids=lambda p: p.name)
+def test_committed_skill_validates(path, capsys):
+    assert praxis(["validate", str(path)]) == 0, capsys.readouterr().err
+
+
+@pytest.mark.parametrize("path", SKILLS, ids=lambda p: p.name)
+def test_committed_skill_has_keyframes_for_the_arms_its_task_uses(path):
+    skill = load_skill(path)
+    task = skill.task
+    assert path.name == f"{task}.skill.json"
+    missing = {side for side in _task_sides(task) if not getattr(skill.arms, side)}
+    expected = {side for (t, side) in KNOWN_MISSING_ARMS if t == task}
+    assert missing == expected, f"{task}: arms without keyframes {sorted(missing)}, known {sorted(expected)}"
+    for side in _task_sides(task) - missing:
+        assert len(getattr(skill.arms, side)) >= 2
+
+
+@pytest.mark.slow
+def test_regenerating_a_skill_gives_the_same_bytes(tmp_path):
+    assert _script().main(["--out", str(tmp_path), "--report-root", str(tmp_path / "reports"), REGENERATED]) == 0
+    name = f"{REGENERATED}.skill.json"
+    assert (tmp_path / name).read_bytes() == (ROOT / "skills" / name).read_bytes()

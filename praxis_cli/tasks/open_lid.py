@@ -57,7 +57,8 @@ def _toy() -> ObjectDef:
         GeomDef("cylinder", (0.026, 0.025), SE3.from_translation((0.0, 0.0, 0.025)), (0.35, 0.7, 0.35, 1.0)),
         GeomDef("sphere", (0.021,), SE3.from_translation((0.0, 0.0, 0.071)), (0.35, 0.7, 0.35, 1.0)),
     )
-    m = marker(4, 0.022, facing_robot((-0.028, 0.0, 0.026), tilt_deg=20.0))
+    # The tag stands 8 mm proud of the body: tilted 20 deg, a flush tag would sink its top edge into it.
+    m = marker(4, 0.022, facing_robot((-0.034, 0.0, 0.026), tilt_deg=20.0))
     grasps = {"top": top_grasp(0.092, pitch_deg=15.0, yaw_deg=-30.0, drop_m=0.03)}
     return ObjectDef("toy", "toy", geoms, 0.04, 0.8, (m,), grasps=grasps)
 

@@ -153,7 +153,7 @@ class SO3:
         r = self.matrix
         cos_pitch = float(np.hypot(r[0, 0], r[1, 0]))
         pitch = float(np.arctan2(-r[2, 0], cos_pitch))
-        if cos_pitch < 1e-7:  # gimbal lock: put everything in yaw
+        if cos_pitch < 1e-10:  # gimbal lock: put everything in yaw (atan2 keeps the rest accurate above it)
             return np.array([0.0, pitch, float(np.arctan2(-r[0, 1], r[1, 1]))])
         return np.array([float(np.arctan2(r[2, 1], r[2, 2])), pitch, float(np.arctan2(r[1, 0], r[0, 0]))])
 

@@ -28,6 +28,7 @@ class RunConfig:
         rest_s: Minimum duration of the final move to the rest posture [s].
         grasp_settle_s: Longest hold after a demonstrated closure while the fingers close to contact [s].
         reach_height: Let calibration lower the pelvis until the skill's keyframes are reachable.
+        straight_approach: Enter each grasp keyframe straight along the palm normal (``runtime/approach.py``).
         instruction: Language instruction handed to the planner.
         calibration, tactile_config, safety, velocity, region, ik: Stage parameters.
     """
@@ -44,6 +45,7 @@ class RunConfig:
     rest_s: float = 1.5
     grasp_settle_s: float = 1.0
     reach_height: bool = True
+    straight_approach: bool = True
     instruction: str = "walk to the table and stop where the objects are within reach"
     calibration: CalibrationConfig = field(default_factory=CalibrationConfig)
     tactile_config: TactileConfig = field(default_factory=TactileConfig)

@@ -2,7 +2,8 @@
 
 At every knot the keyframes are re-grounded on the current object estimate (T̂_a = T̂_o ΔT), IK is solved
 warm-started from the arm's previous target, and both arms (and hands) move to the knot in one
-velocity/acceleration-limited joint-space segment while the lower body holds its height. After the feed-forward
+velocity/acceleration-limited joint-space segment while the lower body holds its height; into a grasp keyframe
+the grasping arm follows a straight approach along its palm normal instead (``approach.py``). After the feed-forward
 closure of a grasp the tactile regulator adjusts the hand commands. At the knot the verifier decides: success
 advances, uncertain observes again, failure ends the attempt (the executor re-perceives and restarts).
 """
@@ -15,6 +16,7 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
+from praxis_cli.runtime.approach import approach_poses, is_grasp_approach, joint_path
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
 from praxis_cli.runtime.loop import ControlLoop, arm_q
@@ -22,7 +24,7 @@ from praxis_cli.runtime.regrounding import Anchor, relative_pose
 from praxis_cli.runtime.safety import stale
 from praxis_cli.runtime.schedule import Schedule, interpolate_targets
 from praxis_cli.runtime.tactile import TactileRegulator
-from praxis_cli.runtime.trajectory import JointLimits, plan_segment
+from praxis_cli.runtime.trajectory import JointLimits, plan_path
 from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier, VerifierQuery
 from praxis_cli.schema import Keyframe
 
@@ -82,7 +84,8 @@ class SkillRunner:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
             motors = {s: grasp_feedforward(schedule.motors(s, k)) for s in schedule.sides}
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
-            self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m)
+            paths = self._approach_paths(schedule, k, targets)
+            self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m, paths)
             prev_t = knot.t_s
             self._settle_grasps(schedule, k, closed, height_m)
             self._update_holds(schedule, k, attempt)
@@ -126,12 +129,14 @@ class SkillRunner:
                 return f"stale perception: {anchor.object} not seen for {self.config.safety.stale_perception_s} s"
             T_wrist = T_object @ anchor.T_object_ee
             candidates = [_through_held_object(kf, anchor, T_object, attempt.in_hand.get(side), T_wrist), T_wrist]
+            if _away_from(anchor, side not in attempt.in_hand):
+                candidates.append(T_target)  # a waiting pose: as demonstrated when the re-grounded one is out of reach
         else:
             candidates = [T_target]
         warm = _previous(attempt.solved[side], i)
         q0 = warm if warm is not None else self.loop.state.arm[side]
         results = []
-        for T in candidates[: 1 if candidates[0] is candidates[-1] else 2]:
+        for T in _distinct(candidates):
             results.append(self.kin.solve_ik(T, str(side), q0, self.config.ik))
             if results[-1].success:
                 break
@@ -172,14 +177,30 @@ class SkillRunner:
         return T
 
     # --- motion --------------------------------------------------------------------------------------
+    def _approach_paths(self, schedule: Schedule, k: int, targets: dict[Side, np.ndarray]) -> dict[Side, np.ndarray]:
+        """Side -> joint waypoints of a straight final approach into a grasp keyframe at knot ``k``."""
+        paths = {}
+        for side, i in schedule.knots[k].keyframes.items():
+            if not self.config.straight_approach or not is_grasp_approach(schedule.keyframes[side], i):
+                continue
+            q0 = self.loop.state.arm[side]
+            poses = approach_poses(self.kin.forward(q0, str(side)), self.kin.forward(targets[side], str(side)))
+            path = joint_path(self.kin, str(side), q0, poses, self.config.ik)
+            if path is not None:
+                paths[side] = path
+                self.loop.log.event(self.loop.t_s, "manipulation", f"{side} keyframe {i}: straight approach",
+                                    {"waypoints": len(path)})
+        return paths
+
     def _move(self, targets: dict[Side, np.ndarray], motors: dict[Side, np.ndarray], closed: dict[Side, bool],
-              min_duration_s: float, height_m: float) -> None:
+              min_duration_s: float, height_m: float, paths: dict[Side, np.ndarray] | None = None) -> None:
+        """One synchronised move of both arms and hands; an arm with a path in ``paths`` follows it."""
         st = self.loop.state
         hands0 = {s: st.hands.get(s, np.zeros(6)) for s in Side}
         start = np.concatenate([st.arm[Side.LEFT], st.arm[Side.RIGHT], hands0[Side.LEFT], hands0[Side.RIGHT]])
         end_hands = {s: motors.get(s, hands0[s]) for s in Side}
         end = np.concatenate([targets[Side.LEFT], targets[Side.RIGHT], end_hands[Side.LEFT], end_hands[Side.RIGHT]])
-        segment = plan_segment(start, end, self.limits, min_duration_s)
+        segment = plan_path(_waypoints(start, end, paths or {}), self.limits, min_duration_s)
         ticks = max(1, int(np.ceil(segment.duration_s / CONTROL_DT_S)))
         base = BaseCommand(0.0, 0.0, 0.0, height_m)
         for n in range(1, ticks + 1):
@@ -268,13 +289,15 @@ class SkillRunner:
             T_ee_object = (relative_pose(T_demo_object.to_se3(), kf.T_robot_ee.to_se3()).inverse()
                            if T_demo_object is not None else kf.T_object_ee.to_se3().inverse())
             held = attempt.in_hand.get(side)
-            if held is not None and held[0] == anchor.object:
+            holds_it = held is not None and held[0] == anchor.object
+            if holds_it:
                 T_ee_object = held[1]  # the grasp the robot achieved, not the human's
             rest = attempt.grounded.get((side, anchor.anchor_index), estimate.poses.get(anchor.object))
             moving = anchor.anchor_index != i
-            if rest is None or (moving and not anchor.held):
+            if rest is None or (moving and not (anchor.held or holds_it)):
                 continue  # carried by the other hand: nothing this arm can check
-            expectations.append(Expectation(side, anchor.object, moving, T_ee_object, rest))
+            up = None if T_demo_object is None else T_demo_object.to_se3().rotation.as_matrix()[:, 2]
+            expectations.append(Expectation(side, anchor.object, moving, T_ee_object, rest, up))
         ages = {n: estimate.age(n, obs.t_s) for n in estimate.poses}
         return VerifierQuery(obs.t_s, schedule.knots[k].step, k, tuple(expectations), T_ee, estimate.poses, ages)
 
@@ -321,6 +344,36 @@ def grasp_feedforward(motors: np.ndarray) -> np.ndarray:
     out = np.array(motors, dtype=float)
     if out.sum() >= SHAPED_SUM:
         out[1] = max(out[1], THUMB_OPPOSITION_UNITS)
+    return out
+
+
+def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]) -> np.ndarray:
+    """(m, 26) rows from ``start`` to ``end``, linear except the arms given a joint path (resampled to m rows)."""
+    m = max([2, *(len(p) for p in paths.values())])
+    rows = start + np.linspace(0.0, 1.0, m)[:, None] * (end - start)
+    for side, path in paths.items():
+        u = np.linspace(0.0, len(path) - 1.0, m)
+        cols = slice(0, 7) if side is Side.LEFT else slice(7, 14)
+        rows[:, cols] = np.array([np.interp(u, np.arange(len(path)), path[:, j]) for j in range(7)]).T
+    return rows
+
+
+AWAY_M = 0.15
+"""An open hand farther than this from its reference object is waiting, not interacting with it [m]."""
+
+
+def _away_from(anchor: Anchor, empty_hand: bool) -> bool:
+    """Whether a keyframe is a waiting pose: an empty hand more than ``AWAY_M`` from its reference object."""
+    return (empty_hand and not anchor.carried and anchor.T_object_ee is not None
+            and float(np.linalg.norm(anchor.T_object_ee.translation)) > AWAY_M)
+
+
+def _distinct(candidates: list[SE3]) -> list[SE3]:
+    """``candidates`` without repeats of the same object (the held-object target is often the wrist target)."""
+    out: list[SE3] = []
+    for T in candidates:
+        if all(T is not other for other in out):
+            out.append(T)
     return out
 
 

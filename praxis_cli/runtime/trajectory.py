@@ -70,10 +70,53 @@ class Segment:
         return self.start + s * (self.end - self.start)
 
 
+@dataclass(frozen=True)
+class PathSegment:
+    """A rest-to-rest move through ``waypoints`` (m, n), m >= 2, in ``duration_s``.
+
+    The trapezoidal phase ``s(t)`` runs along the polyline, each waypoint at ``s = j / (m - 1)``: a joint
+    path sampled from a Cartesian line (a straight approach) keeps that line between closely spaced samples.
+    """
+
+    waypoints: np.ndarray
+    duration_s: float
+
+    def at(self, t: float) -> np.ndarray:
+        """The interpolated vector at ``t`` [s] from the segment's start."""
+        w = self.waypoints
+        u = phase(t, self.duration_s) * (len(w) - 1)
+        j = min(int(u), len(w) - 2)
+        return np.asarray(w[j] + (u - j) * (w[j + 1] - w[j]), float)
+
+
+TURN_S = 0.06
+"""Time over which the velocity change at a path waypoint may be spread (three 50 Hz ticks) [s]."""
+
+
+def plan_path(waypoints: np.ndarray, limits: JointLimits, min_duration_s: float = 0.0,
+              turn_s: float = TURN_S) -> PathSegment:
+    """The path through ``waypoints`` (m, n), as fast as the limits allow but not under ``min_duration_s``.
+
+    Along the polyline the phase speed peaks at ``4 / (3 T)`` (as in :func:`min_duration`), so a leg
+    ``Δ_j`` moves at ``|Δ_j| (m - 1) 4 / (3 T)``, and at a waypoint the velocity turns by
+    ``|Δ_j+1 - Δ_j| (m - 1) 4 / (3 T)`` at once. The duration keeps the first under the velocity limit, the
+    second under ``acceleration * turn_s`` (the command limiter downstream rounds such a corner within
+    ``turn_s``, which keeps a straight approach within 0.3 mm of its line; one tick, 20 ms, makes the
+    approach three times slower, none lets the limiter pull the hand 4 mm off it) and the whole move under
+    the rest-to-rest limits of its end points.
+    """
+    w = np.asarray(waypoints, float)
+    rate = (len(w) - 1) / (1.0 - ACCEL_FRACTION)
+    t_leg = np.max(np.abs(np.diff(w, axis=0)) * rate / limits.velocity, initial=0.0)
+    t_turn = np.max(np.abs(np.diff(w, n=2, axis=0)) * rate / (limits.acceleration * turn_s), initial=0.0)
+    return PathSegment(w, max(float(t_leg), float(t_turn), min_duration(w[-1] - w[0], limits), float(min_duration_s)))
+
+
 def plan_segment(start: np.ndarray, end: np.ndarray, limits: JointLimits, min_duration_s: float = 0.0) -> Segment:
     """The segment from ``start`` to ``end``, as fast as the limits allow but not under ``min_duration_s``."""
     start, end = np.asarray(start, float), np.asarray(end, float)
     return Segment(start, end, max(min_duration(end - start, limits), float(min_duration_s)))
 
 
-__all__ = ["ACCEL_FRACTION", "JointLimits", "Segment", "min_duration", "phase", "plan_segment"]
+__all__ = ["ACCEL_FRACTION", "TURN_S", "JointLimits", "PathSegment", "Segment", "min_duration", "phase",
+           "plan_path", "plan_segment"]

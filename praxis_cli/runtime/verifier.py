@@ -13,6 +13,8 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Protocol
 
+import numpy as np
+
 from praxis_cli.geometry import SE3, Side
 
 
@@ -34,6 +36,9 @@ class Expectation:
         carried: Whether the hand holds it here.
         T_ee_object: Demonstrated object pose in the EE frame (checked when carried).
         T_robot_object: Where the object was grounded (checked when at rest).
+        up_robot: (3,) the object's z axis in the demonstration at this keyframe (robot frame, z up), or None:
+            a carried object's tilt is checked against it (the demonstrated cup is upright, a pouring bottle
+            tilted), else against where the grasp holds it.
     """
 
     side: Side
@@ -41,6 +46,7 @@ class Expectation:
     carried: bool
     T_ee_object: SE3
     T_robot_object: SE3
+    up_robot: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -89,6 +95,10 @@ class GeometricVerifierConfig:
     Attributes:
         carry_ok_m: A carried object within this of its demonstrated EE-relative position: success [m].
         carry_fail_m: ... beyond this: failure (in between: uncertain) [m].
+        carry_ok_rad: A carried object's z axis within this of the demonstrated one (or, without it, of where
+            the grasp holds it): success [rad] (a cup tipping in the hand; its spin about its own axis is not
+            checked).
+        carry_fail_rad: ... by more than this: failure [rad].
         rest_ok_m: An object at rest within this of its grounded position: success [m].
         rest_fail_m: ... beyond this: failure [m].
         max_age_s: Older perception is uncertain [s].
@@ -96,6 +106,8 @@ class GeometricVerifierConfig:
 
     carry_ok_m: float = 0.05
     carry_fail_m: float = 0.10
+    carry_ok_rad: float = float(np.deg2rad(15.0))
+    carry_fail_rad: float = float(np.deg2rad(30.0))
     rest_ok_m: float = 0.04
     rest_fail_m: float = 0.08
     max_age_s: float = 0.5
@@ -126,14 +138,52 @@ class GeometricVerifier:
             return Decision(Verdict.UNCERTAIN, f"{e.object} not perceived recently")
         T_now = query.perceived[e.object]
         if e.carried:
-            expected = query.T_robot_ee[e.side] @ e.T_ee_object
-            ok, fail, what = c.carry_ok_m, c.carry_fail_m, f"{e.object} in {e.side} hand"
-        else:
-            expected = e.T_robot_object
-            ok, fail, what = c.rest_ok_m, c.rest_fail_m, f"{e.object} at rest"
+            return self._check_carried(query, e, T_now)
+        error, _ = T_now.distance_to(e.T_robot_object)
+        verdict = _grade(error, c.rest_ok_m, c.rest_fail_m)
+        ok_mm = 1000 * c.rest_ok_m
+        return Decision(verdict, f"{e.object} at rest: {1000 * error:.0f} mm from expected (ok <= {ok_mm:.0f} mm)")
+
+    def _check_carried(self, query: VerifierQuery, e: Expectation, T_now: SE3) -> Decision:
+        """A carried object must follow the hand, upright as grasped, and must not have stayed where it rested.
+
+        Left behind: the hand moved away from the resting pose but the object is still within ``rest_ok_m`` of
+        it, nearer to it than to the hand's pose (a 6 cm lift alone would only be "uncertain" by distance).
+        """
+        c = self.config
+        expected = query.T_robot_ee[e.side] @ e.T_ee_object
         error, _ = T_now.distance_to(expected)
-        verdict = Verdict.SUCCESS if error <= ok else Verdict.FAILURE if error > fail else Verdict.UNCERTAIN
-        return Decision(verdict, f"{what}: {1000 * error:.0f} mm from expected (ok <= {1000 * ok:.0f} mm)")
+        up = expected.rotation.as_matrix()[:, 2] if e.up_robot is None else np.asarray(e.up_robot, float)
+        turn = _axis_angle(T_now, up)
+        what = f"{e.object} in {e.side} hand"
+        from_rest = T_now.distance_to(e.T_robot_object)[0]
+        hand_moved = expected.distance_to(e.T_robot_object)[0] > c.carry_ok_m
+        if hand_moved and from_rest < error and from_rest <= c.rest_ok_m:
+            return Decision(Verdict.FAILURE, f"{what}: left at its resting pose, {1000 * error:.0f} mm from the hand's")
+        verdict = _worst(_grade(error, c.carry_ok_m, c.carry_fail_m), _grade(turn, c.carry_ok_rad, c.carry_fail_rad))
+        return Decision(verdict, f"{what}: {1000 * error:.0f} mm / {np.rad2deg(turn):.0f} deg from expected "
+                                 f"(ok <= {1000 * c.carry_ok_m:.0f} mm / {np.rad2deg(c.carry_ok_rad):.0f} deg)")
+
+
+def _axis_angle(a: SE3, up: np.ndarray) -> float:
+    """Angle between the z axis of ``a`` and the unit vector ``up`` [rad].
+
+    The tilt of an object about any horizontal axis, blind to its spin about its own axis (a cup or bottle
+    turning in the hand).
+    """
+    za = a.rotation.as_matrix()[:, 2]
+    return float(np.arccos(np.clip(za @ (up / np.linalg.norm(up)), -1.0, 1.0)))
+
+
+def _grade(error: float, ok: float, fail: float) -> Verdict:
+    return Verdict.SUCCESS if error <= ok else Verdict.FAILURE if error > fail else Verdict.UNCERTAIN
+
+
+def _worst(a: Verdict, b: Verdict) -> Verdict:
+    for verdict in (Verdict.FAILURE, Verdict.UNCERTAIN):
+        if verdict in (a, b):
+            return verdict
+    return Verdict.SUCCESS
 
 
 class AlwaysSucceeds:

@@ -66,3 +66,24 @@ def close_on_cup(backend: Backend, waypoints: list[np.ndarray]) -> None:
     move_arm(backend, Side.RIGHT, waypoints[1], waypoints[2], 0.8)
     backend.command(Command({}, None, {Side.RIGHT: CLOSED}, None))
     hold(backend, 1.0)
+
+
+def press_fingertips_on_table(backend: Backend, xy: tuple[float, float] = (0.22, -0.26)) -> None:
+    """Lower the open right hand, palm down and fingers pitched 20 deg down, until its fingertips press the table.
+
+    The extended distal pads reach 7.5 cm below the EE at that pitch, the palm's lowest corner 4.2 cm: with the
+    EE 7 cm above the table only the fingertips touch it, about 5 mm deep.
+    """
+    p = np.deg2rad(20.0)
+    x, z = np.array([np.cos(p), 0.0, -np.sin(p)]), np.array([-np.sin(p), 0.0, -np.cos(p)])
+    R = SO3.from_matrix(np.stack([x, np.cross(z, x), z], axis=1))
+    height = TABLE_TOP_Z  # robot frame, at the stand height
+    kin, q, out = ArmKinematics(), None, []
+    for dz in (0.12, 0.07):
+        result = kin.solve_ik(SE3.from_rotation_translation(R, (xy[0], xy[1], height + dz)), "right", q_init=q)
+        assert result.success, dz
+        q = np.array(result.q)
+        out.append(q)
+    move_arm(backend, Side.RIGHT, np.zeros(7), out[0], 1.5)
+    move_arm(backend, Side.RIGHT, out[0], out[1], 1.0)
+    hold(backend, 0.5)

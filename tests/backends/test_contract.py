@@ -18,7 +18,7 @@ from praxis_cli.geometry import Side
 from praxis_cli.robots import FULL_JOINT_NAMES, LEFT_ARM_JOINT_NAMES
 from praxis_cli.runtime.interface import Backend, BaseCommand, Command, GroundTruth
 from praxis_cli.tasks import get_task
-from tests.backends.scenarios import CLOSED, close_on_cup, cup_grasp_waypoints, hold
+from tests.backends.scenarios import CLOSED, hold, press_fingertips_on_table
 
 TASK = get_task("hand_over")
 SMALL = scaled_intrinsics(160, 120)
@@ -37,7 +37,7 @@ def _press_fake(backend: Backend) -> None:
 
 
 def _press_sim(backend: Backend) -> None:
-    close_on_cup(backend, cup_grasp_waypoints(TASK.default_layout()))
+    press_fingertips_on_table(backend)
 
 
 IMPLEMENTATIONS = {

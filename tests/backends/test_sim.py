@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from praxis_cli.backends import MujocoSimBackend, SimOptions, scaled_intrinsics
-from praxis_cli.backends.limits import motor_joint_names
+from praxis_cli.backends.limits import arm_joints, motor_joint_names
 from praxis_cli.geometry import Side
 from praxis_cli.recording import Intrinsics
 from praxis_cli.runtime.interface import BaseCommand, Command
@@ -39,18 +39,53 @@ def test_scene_steps_two_seconds_without_warnings_and_the_robot_stays_up():
         assert cup.translation == pytest.approx(TASK.default_layout()["cup"].translation, abs=2e-3)
 
 
-def test_hand_grasps_the_cup_and_lifts_it_without_dropping():
+def _tilt_deg(backend: MujocoSimBackend, name: str) -> float:
+    z = backend.object_poses()[name].rotation.as_matrix()[:, 2]
+    return float(np.rad2deg(np.arccos(np.clip(z[2], -1.0, 1.0))))
+
+
+@pytest.mark.xfail(strict=True, reason="no Revo2 grasp of the cup found that lifts it upright (docs/SIMULATOR.md)")
+def test_lifted_cup_stays_upright():
+    """The scripted grasp must lift the cup 8 cm without tipping it (tilt < 15 deg), held by >= 2 fingertips.
+
+    Until the arm tracked its targets this grasp lifted the cup 10 cm, tipped over 90 deg: the hand floated
+    2 cm above its IK pose (body gravity compensation against the free-falling kinematic base).
+    """
     waypoints = cup_grasp_waypoints(TASK.default_layout())
     with _sim() as b:
         close_on_cup(b, waypoints)
         z_grasped = b.object_poses()["cup"].translation[2]
-        move_arm(b, Side.RIGHT, waypoints[2], waypoints[3], 1.5)
-        hold(b, 1.0)
-        lifted = b.object_poses()["cup"].translation[2] - z_grasped
-        tactile = b.observe().tactile[Side.RIGHT]
-        assert lifted > 0.08  # the hand rose 10 cm
-        assert np.count_nonzero(tactile.normal_force_n > 0.5) >= 2
+        tilts = []
+        for q_from, q_to in ((waypoints[2], waypoints[3]), (waypoints[3], waypoints[3])):
+            move_arm(b, Side.RIGHT, q_from, q_to, 0.75)
+            tilts.append(_tilt_deg(b, "cup"))
+        assert b.object_poses()["cup"].translation[2] - z_grasped > 0.08
+        assert np.count_nonzero(b.observe().tactile[Side.RIGHT].normal_force_n > 0.5) >= 2
+        assert max(tilts) < 15.0, tilts
         assert _warnings(b) == {}
+
+
+ARM_Q = np.array([-0.3, -0.5, 0.3, 0.0, 0.0, 0.0, 0.0])
+"""A right-arm posture in free space (nothing touched) [rad]."""
+
+
+@pytest.mark.parametrize("compensation", [None, False])
+def test_arm_reaches_its_position_target(compensation):
+    """With the kinematic base the arm is weightless relative to the pelvis: a held target is reached.
+
+    Body gravity compensation there would lift the arm against the freely falling base (2-3 cm at the hand).
+    """
+    with _sim(arm_gravity_compensation=compensation) as b:
+        hold(b, 1.5, Command({Side.RIGHT: ARM_Q}, None, {}, None))
+        q = np.array([b.observe().q[n] for n in arm_joints(Side.RIGHT)])
+        assert q == pytest.approx(ARM_Q, abs=2e-3)
+
+
+def test_gravity_compensation_only_under_a_dynamic_base():
+    assert not SimOptions().compensates_gravity(kinematic_base=True)
+    assert SimOptions().compensates_gravity(kinematic_base=False)
+    assert SimOptions(arm_gravity_compensation=True).compensates_gravity(kinematic_base=True)
+    assert not SimOptions(arm_gravity_compensation=False).compensates_gravity(kinematic_base=False)
 
 
 def test_distal_joints_follow_their_mimic_ratio():

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from praxis_cli.backends.fake import FakeBackend
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.perception.objects.oracle import OracleConfig, OracleEstimator
 from praxis_cli.runtime.config import RunConfig
@@ -10,6 +11,7 @@ from praxis_cli.runtime.executor import Executor
 from praxis_cli.runtime.interface import StartPose
 from praxis_cli.runtime.navigation import TargetSeekingPlanner
 from praxis_cli.runtime.verifier import AlwaysSucceeds, Decision, Expectation, GeometricVerifier, Verdict, VerifierQuery
+from praxis_cli.schema import Pose
 from praxis_cli.tasks import get_task
 from tests.runtime.fakes import GraspingFake, task_skill
 
@@ -123,3 +125,35 @@ def test_geometric_verifier_decisions():
     assert v.verify(query((0.65, 0.0, 0.0))).verdict is Verdict.FAILURE
     assert v.verify(query((0.46, 0.0, 0.0), age=5.0)).verdict is Verdict.UNCERTAIN
     assert v.verify(query((0.6, 0.0, 0.0), carried=False)).verdict is Verdict.FAILURE
+
+
+class _SlippingFake(GraspingFake):
+    """Objects never follow the hand (every grasp slips)."""
+
+    def tick(self):
+        return FakeBackend.tick(self)
+
+
+def _jittered(skill):
+    """The skill with the cup's demonstrated pose shaken by 2 cm between keyframes (a perceived, not scripted,
+    demonstration), so that no carried keyframe counts as 'held' by the demonstration's own geometry."""
+    right = []
+    for n, kf in enumerate(skill.arms.right):
+        poses = dict(kf.object_poses)
+        if "cup" in poses:
+            T = poses["cup"].to_se3()
+            poses["cup"] = Pose.from_se3(SE3.from_translation((0.0, 0.02 * (n % 2), 0.0)) @ T)
+        right.append(kf.model_copy(update={"object_poses": poses}))
+    return skill.model_copy(update={"arms": skill.arms.model_copy(update={"right": right})})
+
+
+def test_a_cup_left_on_the_table_fails_the_step_even_without_demonstrated_holds():
+    task = get_task("hand_over")
+    backend = _SlippingFake(task.default_layout().poses)
+    backend.connect()
+    perception = OracleEstimator(backend.object_poses, EXACT)
+    config = RunConfig(navigate=False, max_retries=0)
+    result = Executor(backend, perception, TargetSeekingPlanner(), GeometricVerifier(), config).run(
+        [_jittered(task_skill("hand_over"))])
+    pick = next(s for s in result.steps if s.name == "pick cup")
+    assert not pick.success and "left at its resting pose" in pick.detail, pick

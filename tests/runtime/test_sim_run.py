@@ -36,7 +36,7 @@ def test_sim_without_calibration_fails_with_an_unreachable_keyframe():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="the Revo2 grasp of the paper cup slips during the lift (docs/RUNTIME.md, Known gaps)")
+@pytest.mark.xfail(reason="the demonstrated side grasp does not lift the cup (docs/RUNTIME.md, Known gaps)")
 @pytest.mark.parametrize("task_name", ["hand_over", "pour_water"])
 @pytest.mark.parametrize("seed", [None, 7])
 def test_task_completes_every_step_in_simulation(task_name, seed):

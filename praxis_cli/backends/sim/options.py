@@ -31,7 +31,11 @@ class SimOptions:
         whole_body: Factory of the whole-body controller; None = :class:`KinematicBaseController`.
             The place a learned balance policy plugs in (docs/SIMULATOR.md).
         arm_gravity_compensation: Compensate the arms' and hands' weight (a feed-forward torque, as a
-            real arm controller adds); off = pure PD, which sags a few degrees under gravity.
+            real arm controller adds); off = pure PD. None (default) = only under a dynamic whole-body
+            controller: with the kinematic base the robot falls freely within each physics step and is put
+            back after it, so gravity moves no joint relative to the pelvis (the arms behave as perfectly
+            compensated) and MuJoCo's body gravcomp, which also lifts the falling arm against the free
+            base, would float the hand 1-3 cm above its target (see :meth:`compensates_gravity`).
         shadows: Render shadows and reflections (about 3x slower on CPU renderers).
         depth_range_m: (min, max) valid depth [m]; outside it depth reads 0 (the D435i's min-Z and range).
         physics_timestep_s: MuJoCo time step [s]; a 50 Hz tick is ``round(0.02 / timestep)`` steps.
@@ -44,7 +48,7 @@ class SimOptions:
     seed: int = 0
     base: KinematicBaseOptions = field(default_factory=KinematicBaseOptions)
     whole_body: Callable[[], WholeBodyController] | None = None
-    arm_gravity_compensation: bool = True
+    arm_gravity_compensation: bool | None = None
     shadows: bool = False
     depth_range_m: tuple[float, float] = (0.1, 6.0)
     physics_timestep_s: float = 0.002
@@ -61,6 +65,12 @@ class SimOptions:
         lo, hi = self.depth_range_m
         if not 0.0 <= lo < hi:
             raise InvalidInputError(f"depth_range_m is {self.depth_range_m}, expected 0 <= min < max")
+
+    def compensates_gravity(self, kinematic_base: bool) -> bool:
+        """Whether the arms get body gravity compensation under a base that is ``kinematic_base``."""
+        if self.arm_gravity_compensation is None:
+            return not kinematic_base
+        return self.arm_gravity_compensation
 
     def make_whole_body(self) -> WholeBodyController:
         """A fresh whole-body controller (kinematic, seeded with ``seed``, unless ``whole_body`` is set)."""

@@ -80,9 +80,10 @@ def _robot_spec(options: SimOptions):  # noqa: ANN202
     import mujoco
 
     robot = mujoco.MjSpec.from_file(str(shipped_mjcf_path()))
+    compensate = options.compensates_gravity(options.make_whole_body().kinematic)
     for side in ("left", "right"):
         _tune_hand(robot, side)
-        if options.arm_gravity_compensation:
+        if compensate:
             _compensate_gravity(robot.body(f"{side}_shoulder_pitch_link"))
     _add_head_camera(robot, options.intrinsics)
     return robot

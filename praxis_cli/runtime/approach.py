@@ -1,0 +1,90 @@
+"""The straight final approach into a grasp: the last centimetres along the palm normal, in Cartesian space.
+
+A joint-space segment from the demonstrated pre-grasp to the grasp pose sweeps the hand on an arc, and a
+demonstrated pre-grasp can be anywhere (behind and above the object). Before a keyframe where the hand
+then closes, the runtime instead moves to a pre-grasp ``APPROACH_M`` back along the grasp's palm normal
+(``{side}_ee`` z) and from there straight in: a polyline of IK solutions ``STEP_M`` apart, played as one
+trapezoidal path (:func:`praxis_cli.runtime.trajectory.plan_path`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from praxis_cli.geometry import SE3, interpolate
+from praxis_cli.kinematics import ArmKinematics, IKOptions
+from praxis_cli.runtime.schedule import CLOSED_SUM
+from praxis_cli.schema import Keyframe
+
+APPROACH_M = 0.04
+"""Length of the straight approach along the palm normal before a grasp [m]."""
+STEP_M = 0.01
+"""Spacing of the IK samples along the approach [m]."""
+SAME_POSE_M = 0.005
+"""Keyframes closer than this are the same hand pose (waiting or closing in place) [m]."""
+LINE_TOLERANCE_M = 3e-4
+"""IK position tolerance of the approach samples [m]."""
+LINE_TOLERANCE_RAD = 3e-3
+"""IK rotation tolerance of the approach samples [rad]."""
+
+
+def is_grasp_approach(keyframes: list[Keyframe], i: int) -> bool:
+    """Whether keyframe ``i`` is where the open hand arrives to grasp.
+
+    Its hand is open, a later keyframe at the same pose (the hand waits and closes in place) is closed, and
+    the previous keyframe is more than half the approach away (there is an approach to straighten).
+    """
+    if i == 0 or sum(keyframes[i].motor_commands) >= CLOSED_SUM:
+        return False
+    T_i = keyframes[i].T_robot_ee.to_se3()
+    if _distance(keyframes[i - 1].T_robot_ee.to_se3(), T_i) <= APPROACH_M / 2:
+        return False
+    for kf in keyframes[i + 1 :]:
+        if _distance(kf.T_robot_ee.to_se3(), T_i) > SAME_POSE_M:
+            return False
+        if sum(kf.motor_commands) >= CLOSED_SUM:
+            return True
+    return False
+
+
+def approach_poses(T_from: SE3, T_grasp: SE3, approach_m: float = APPROACH_M, step_m: float = STEP_M) -> list[SE3]:
+    """EE poses from ``T_from`` (excluded) to the pre-grasp, then straight along the palm normal to ``T_grasp``."""
+    T_pre = T_grasp @ SE3.from_translation((0.0, 0.0, -approach_m))
+    n_pre = max(1, math.ceil(_distance(T_from, T_pre) / (2.0 * step_m)))
+    n_in = max(1, math.ceil(approach_m / step_m))
+    out = [interpolate(T_from, T_pre, j / n_pre) for j in range(1, n_pre + 1)]
+    out += [T_grasp @ SE3.from_translation((0.0, 0.0, -approach_m * (1.0 - j / n_in))) for j in range(1, n_in + 1)]
+    return out
+
+
+def joint_path(kin: ArmKinematics, side: str, q_start: np.ndarray, poses: list[SE3],
+               options: IKOptions) -> np.ndarray | None:
+    """(m + 1, 7) joint waypoints from ``q_start`` through the IK of ``poses`` (warm-started in order).
+
+    Each sample is solved to ``LINE_TOLERANCE_M`` / ``LINE_TOLERANCE_RAD`` (the run's keyframe tolerance,
+    2 mm, would let the line wobble by that much), falling back to ``options`` where that does not converge.
+    None when one of them does not converge at all (the caller keeps the joint-space segment).
+    """
+    tight = replace(options, position_tolerance_m=min(options.position_tolerance_m, LINE_TOLERANCE_M),
+                    rotation_tolerance_rad=min(options.rotation_tolerance_rad, LINE_TOLERANCE_RAD), max_restarts=0)
+    q, out = np.asarray(q_start, float), [np.asarray(q_start, float)]
+    for T in poses:
+        result = kin.solve_ik(T, side, q, tight)
+        if not result.success:
+            result = kin.solve_ik(T, side, q, options)
+        if not result.success:
+            return None
+        q = np.array(result.q)
+        out.append(q)
+    return np.array(out)
+
+
+def _distance(a: SE3, b: SE3) -> float:
+    return float(np.linalg.norm(a.translation - b.translation))
+
+
+__all__ = ["APPROACH_M", "LINE_TOLERANCE_M", "LINE_TOLERANCE_RAD", "SAME_POSE_M", "STEP_M", "approach_poses",
+           "is_grasp_approach", "joint_path"]

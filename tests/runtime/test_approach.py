@@ -1,0 +1,93 @@
+"""The straight final approach into a grasp keyframe (runtime/approach.py) and its use by the skill runner."""
+
+import numpy as np
+import pytest
+
+from praxis_cli.geometry import SE3, Side
+from praxis_cli.kinematics import ArmKinematics
+from praxis_cli.perception.objects.oracle import OracleConfig, OracleEstimator
+from praxis_cli.runtime.approach import APPROACH_M, STEP_M, approach_poses, is_grasp_approach
+from praxis_cli.runtime.config import RunConfig
+from praxis_cli.runtime.executor import Executor
+from praxis_cli.runtime.navigation import TargetSeekingPlanner
+from praxis_cli.runtime.verifier import AlwaysSucceeds
+from praxis_cli.tasks import get_task
+from tests.runtime.fakes import GraspingFake, task_skill
+
+
+def test_only_the_keyframe_where_the_open_hand_arrives_to_grasp_is_an_approach():
+    skill = task_skill("hand_over")
+    right = [i for i in range(len(skill.arms.right)) if is_grasp_approach(list(skill.arms.right), i)]
+    left = [i for i in range(len(skill.arms.left)) if is_grasp_approach(list(skill.arms.left), i)]
+    assert right == [3] and left == [4]  # the cup's side grasp (R) and its top grasp at the hand-over (L)
+    assert sum(skill.arms.right[5].motor_commands) > sum(skill.arms.right[3].motor_commands)
+
+
+def test_approach_ends_straight_along_the_palm_normal():
+    T_grasp = SE3.from_rpy_xyz((0.9, 0.1, -0.3), (0.35, -0.2, 0.05))
+    T_from = SE3.from_rpy_xyz((0.5, 0.0, 0.2), (0.25, -0.3, 0.15))
+    poses = approach_poses(T_from, T_grasp)
+    assert np.allclose(poses[-1].as_matrix(), T_grasp.as_matrix())
+    normal = T_grasp.rotation.as_matrix()[:, 2]
+    straight = poses[-int(round(APPROACH_M / STEP_M)) - 1 :]
+    for a, b in zip(straight, straight[1:], strict=False):
+        step = b.translation - a.translation
+        assert np.linalg.norm(step) <= STEP_M + 1e-9
+        assert np.allclose(np.cross(step, normal), 0.0, atol=1e-9) and step @ normal > 0
+        assert np.allclose(b.rotation.as_matrix(), T_grasp.rotation.as_matrix())
+
+
+class _RecordingFake(GraspingFake):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.right_q: list[np.ndarray] = []
+
+    def command(self, command):
+        sent = super().command(command)
+        if Side.RIGHT in sent.arm_q:
+            self.right_q.append(np.array(sent.arm_q[Side.RIGHT]))
+        return sent
+
+
+def _approach_deviation(straight: bool) -> tuple[float, int]:
+    """Largest distance [m] of the commanded right EE from the grasp's palm-normal line within 4 cm of the grasp."""
+    task = get_task("hand_over")
+    backend = _RecordingFake(task.default_layout().poses)
+    backend.connect()
+    perception = OracleEstimator(backend.object_poses, OracleConfig(position_noise_m=0.0, rotation_noise_rad=0.0))
+    config = RunConfig(navigate=False, max_retries=0, straight_approach=straight)
+    Executor(backend, perception, TargetSeekingPlanner(), AlwaysSucceeds(), config).run([task_skill("hand_over")])
+    kin = ArmKinematics()
+    T_grasp = task_skill("hand_over").arms.right[3].T_robot_ee.to_se3()
+    ee = np.array([kin.forward(q, "right").translation for q in backend.right_q])
+    T_near = min((kin.forward(q, "right") for q in backend.right_q),
+                 key=lambda T: np.linalg.norm(T.translation - T_grasp.translation))  # the grasp as reached
+    normal, p_grasp = T_near.rotation.as_matrix()[:, 2], T_near.translation
+    rel = ee - p_grasp
+    along = rel @ normal
+    near = (along < 0.0) & (along > -0.8 * APPROACH_M) & (np.linalg.norm(rel, axis=1) < APPROACH_M)
+    off_line = np.linalg.norm(rel - along[:, None] * normal, axis=1)
+    first = int(np.argmax(near))
+    segment = slice(first, first + int(np.argmin(near[first:])) or None)  # the first pass into the grasp
+    return float(off_line[segment].max()), int(near[segment].sum())
+
+
+@pytest.mark.parametrize("straight", [True, False])
+def test_the_hand_enters_the_grasp_on_the_palm_normal_only_with_the_straight_approach(straight):
+    deviation, samples = _approach_deviation(straight)
+    if straight:
+        assert samples >= 10 and deviation < 0.001, (deviation, samples)
+    else:
+        assert deviation > 0.005, deviation  # the joint-space arc from the demonstrated pre-grasp
+
+
+def test_only_an_empty_hand_far_from_its_reference_object_may_fall_back_to_its_demonstrated_pose():
+    from praxis_cli.runtime.manipulation import _away_from
+    from praxis_cli.runtime.regrounding import anchors
+
+    right = list(task_skill("hand_over").arms.right)
+    a = anchors(right)
+    assert _away_from(a[0], empty_hand=True)  # resting 20 cm from the cup before the reach
+    assert not _away_from(a[0], empty_hand=False)
+    assert not _away_from(a[3], empty_hand=True)  # the grasp pose itself
+    assert not any(_away_from(x, empty_hand=True) for x in a[5:8])  # carrying the cup

@@ -1,0 +1,69 @@
+"""GeometricVerifier on carried objects: following the hand, tilting in it, staying behind at rest."""
+
+import numpy as np
+import pytest
+
+from praxis_cli.geometry import SE3, Side
+from praxis_cli.runtime.verifier import Expectation, GeometricVerifier, Verdict, VerifierQuery
+
+REST = SE3.from_translation((0.40, -0.16, 0.0))
+T_EE_CUP = SE3.from_translation((0.0, 0.0, 0.07))
+
+
+def _verdict(T_robot_ee: SE3, T_cup: SE3) -> Verdict:
+    e = Expectation(Side.RIGHT, "cup", True, T_EE_CUP, REST)
+    q = VerifierQuery(0.0, "pick cup", 3, (e,), {Side.RIGHT: T_robot_ee}, {"cup": T_cup}, {"cup": 0.0})
+    return GeometricVerifier().verify(q).verdict
+
+
+def _ee_at_rest(lift_m: float = 0.0) -> SE3:
+    """The EE that holds the cup at its resting pose, raised by ``lift_m``."""
+    return SE3.from_translation((0.0, 0.0, lift_m)) @ REST @ T_EE_CUP.inverse()
+
+
+def test_a_cup_that_follows_the_hand_upright_passes():
+    T_ee = _ee_at_rest(0.06)
+    assert _verdict(T_ee, T_ee @ T_EE_CUP) is Verdict.SUCCESS
+
+
+@pytest.mark.parametrize("spin_deg", [30.0, 90.0, 170.0])
+def test_a_cup_spinning_about_its_own_axis_still_passes(spin_deg):
+    T_ee = _ee_at_rest(0.06)
+    spun = T_ee @ T_EE_CUP @ SE3.from_rpy_xyz((0.0, 0.0, np.deg2rad(spin_deg)), (0.0, 0.0, 0.0))
+    assert _verdict(T_ee, spun) is Verdict.SUCCESS
+
+
+def test_a_cup_tilted_in_the_hand_fails_even_near_its_expected_position():
+    T_ee = _ee_at_rest(0.06)
+    tilted = T_ee @ T_EE_CUP @ SE3.from_rpy_xyz((np.deg2rad(60.0), 0.0, 0.0), (0.0, 0.0, 0.0))
+    assert _verdict(T_ee, SE3.from_translation((0.0, 0.01, 0.0)) @ tilted) is Verdict.FAILURE
+    slight = T_ee @ T_EE_CUP @ SE3.from_rpy_xyz((np.deg2rad(20.0), 0.0, 0.0), (0.0, 0.0, 0.0))
+    assert _verdict(T_ee, slight) is Verdict.UNCERTAIN
+
+
+def test_a_cup_left_on_the_table_under_a_6cm_lift_fails():
+    """6 cm from the hand is only 'uncertain' by distance; staying at its resting pose makes it a failure."""
+    assert _verdict(_ee_at_rest(0.06), REST) is Verdict.FAILURE
+    assert _verdict(_ee_at_rest(0.06), SE3.from_translation((0.0, 0.0, 0.01)) @ REST) is Verdict.FAILURE
+
+
+def test_a_cup_still_at_rest_while_the_hand_is_there_passes():
+    """At the grasp knot itself the hand is where the cup rests: not 'left behind'."""
+    assert _verdict(_ee_at_rest(0.0), REST) is Verdict.SUCCESS
+
+
+def test_a_cup_tipped_while_grasped_fails_against_the_demonstrated_upright_cup():
+    """Tipped during the closure, it sits where the measured grasp holds it; the demonstration had it upright."""
+    T_ee = _ee_at_rest(0.06)
+    grasp_tipped = T_EE_CUP @ SE3.from_rpy_xyz((np.deg2rad(80.0), 0.0, 0.0), (0.0, 0.0, 0.0))  # as measured
+    T_cup = T_ee @ grasp_tipped
+
+    def verdict(up):
+        e = Expectation(Side.RIGHT, "cup", True, grasp_tipped, REST, up)
+        q = VerifierQuery(0.0, "pick cup", 5, (e,), {Side.RIGHT: T_ee}, {"cup": T_cup}, {"cup": 0.0})
+        return GeometricVerifier().verify(q).verdict
+
+    assert verdict(None) is Verdict.SUCCESS  # relative to the grasp only: nothing moved
+    assert verdict(np.array([0.0, 0.0, 1.0])) is Verdict.FAILURE
+    bottle_pour = T_cup.rotation.as_matrix()[:, 2]  # a demonstration tilted the same way (pouring)
+    assert verdict(bottle_pour) is Verdict.SUCCESS

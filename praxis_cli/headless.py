@@ -11,5 +11,5 @@ def prefer_egl() -> None:
     MuJoCo reads the variable when it is first imported, so this runs when ``praxis_cli`` is imported
     (before any praxis module imports mujoco). A user's own ``MUJOCO_GL`` always wins.
     """
-    if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
+    if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"

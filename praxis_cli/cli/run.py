@@ -19,7 +19,9 @@ def run(
     skills: Annotated[list[Path], typer.Argument(help="Skill files to execute, in order.", show_default=False)],
     backend: Annotated[str, typer.Option(help="Backend: sim or fake.")] = "sim",
     task: Annotated[str, typer.Option(help="Task whose scene to run (e.g. hand_over).")] = "",
-    seed: Annotated[int | None, typer.Option(help="Randomise the layout with this seed (default layout if absent).")] = None,
+    seed: Annotated[
+        int | None, typer.Option(help="Randomise the layout with this seed (default layout if absent).")
+    ] = None,
     start_distance: Annotated[float, typer.Option(help="Start this far from the table [m].")] = 3.0,
     approach: Annotated[str, typer.Option(help="straight (M.) or turn (M.+T.).")] = "straight",
     perception: Annotated[str, typer.Option(help="oracle or camera.")] = "oracle",
@@ -30,10 +32,6 @@ def run(
     json_out: Annotated[bool, typer.Option("--json", help="Print the result as JSON on stdout.")] = False,
 ) -> None:
     """Run SKILL files on a backend and print the step-wise result table."""
-    import os
-
-    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
-        os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede the first ``import mujoco``
     import numpy as np
 
     from praxis_cli import backends
@@ -51,14 +49,14 @@ def run(
             raise InvalidInputError(f"{path} is a {skill.task} skill, expected one for task {task_def.name}")
     layout = task_def.default_layout() if seed is None else random_layout(task_def, np.random.default_rng(seed))
     start = start_pose(start_distance, approach, seed or 0)
-    config = RunConfig(calibrate=not no_calibration, tactile=not no_tactile, mirror=mirror,
-                       navigate=start_distance > 0)
+    config = RunConfig(calibrate=not no_calibration, tactile=not no_tactile, mirror=mirror, navigate=start_distance > 0)
     options = SessionOptions(perception=perception, log_path=log)
     if perception not in PERCEPTION_NAMES:
         raise InvalidInputError(f"perception is {perception!r}, expected one of {', '.join(PERCEPTION_NAMES)}")
     camera = perception == "camera" or log is not None
-    instance = backends.make_backend(backend, task_def, layout,
-                                     BackendOptions(seed=seed or 0, start=start, camera=camera))
+    instance = backends.make_backend(
+        backend, task_def, layout, BackendOptions(seed=seed or 0, start=start, camera=camera)
+    )
     with instance:
         result = run_skills(instance, task_def, loaded, config, options)
     stderr_console().print(format_table([result]))

@@ -156,7 +156,9 @@ class PostureCalibrator:
         eps = np.array([c.eps_x_m, c.eps_y_m])
         vmax = np.array([c.v_max_x_mps, c.v_max_y_mps])
         outside = np.abs(e) > eps
-        self.integral = np.where(outside, np.clip(self.integral + e * dt, -c.integral_limit_m_s, c.integral_limit_m_s), 0.0)
+        self.integral = np.where(
+            outside, np.clip(self.integral + e * dt, -c.integral_limit_m_s, c.integral_limit_m_s), 0.0
+        )
         v = np.where(outside, np.clip(c.kp * e + c.ki * self.integral, -vmax, vmax), 0.0)
         return float(v[0]), float(v[1])
 
@@ -165,7 +167,8 @@ def within_capture(positions_robot: Mapping[str, np.ndarray], config: Calibratio
     """Navigation success: every object's xy within ``capture_radius_m`` of (x_ref, y_ref)."""
     ref = np.array([config.x_ref_m, config.y_ref_m])
     return bool(positions_robot) and all(
-        float(np.linalg.norm(np.asarray(p, float)[:2] - ref)) <= config.capture_radius_m for p in positions_robot.values()
+        float(np.linalg.norm(np.asarray(p, float)[:2] - ref)) <= config.capture_radius_m
+        for p in positions_robot.values()
     )
 
 

@@ -77,7 +77,7 @@ class Executor:
     """
 
     def __init__(self, backend: Backend, perception: ObjectPoseEstimator, planner: Planner, verifier: Verifier,
-                 config: RunConfig = RunConfig(), log: RunLog | None = None,
+                 config: RunConfig = RunConfig(), log: RunLog | None = None,  # noqa: B008 - frozen
                  navigation_perception: ObjectPoseEstimator | None = None) -> None:
         self.timed = TimedBackend(backend)
         self.config, self.planner, self.verifier = config, planner, verifier

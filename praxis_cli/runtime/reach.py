@@ -6,8 +6,8 @@ grasps at 0.74 m tables miss by 3-5 cm). Posture calibration can lower the pelvi
 every keyframe re-grounded on an object then rises in the robot frame by the drop. :func:`reach_drop` tries
 drops in ``step_m`` increments and returns the smallest one at which every object-anchored keyframe solves
 its IK (or the one with the most solved, ties to the smaller drop), plus a margin. Keyframes without a
-reference object are robot-frame poses and do not move. The objects are also shifted in x, y to where calibration will put them
-(the feature at (x_ref, y_ref)), so the check sees the geometry the robot will actually have.
+reference object are robot-frame poses and do not move. The objects are also shifted in x, y to where
+calibration will put them (the feature at (x_ref, y_ref)), so the check sees the geometry the robot will have.
 """
 
 from __future__ import annotations
@@ -46,8 +46,7 @@ def _anchored(skill: Skill) -> list[tuple[Side, Keyframe]]:
     return out
 
 
-def _reached(kin: ArmKinematics, keyframes: list[tuple[Side, Keyframe]], shift: np.ndarray,
-             options: IKOptions) -> int:
+def _reached(kin: ArmKinematics, keyframes: list[tuple[Side, Keyframe]], shift: np.ndarray, options: IKOptions) -> int:
     """How many keyframes converge with their poses moved by ``shift`` (3,) [m], warm-started per arm."""
     count, warm = 0, {s: None for s in Side}
     for side, kf in keyframes:
@@ -60,8 +59,15 @@ def _reached(kin: ArmKinematics, keyframes: list[tuple[Side, Keyframe]], shift: 
     return count
 
 
-def reach_drop(skill: Skill, kin: ArmKinematics, options: IKOptions, planar_shift_m: Sequence[float] = (0.0, 0.0),
-               max_drop_m: float = 0.19, step_m: float = 0.02, margin_m: float = 0.04) -> ReachChoice:
+def reach_drop(
+    skill: Skill,
+    kin: ArmKinematics,
+    options: IKOptions,
+    planar_shift_m: Sequence[float] = (0.0, 0.0),
+    max_drop_m: float = 0.19,
+    step_m: float = 0.02,
+    margin_m: float = 0.04,
+) -> ReachChoice:
     """The smallest pelvis drop at which every object-anchored keyframe is reachable (see the module docstring).
 
     Args:

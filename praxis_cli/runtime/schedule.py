@@ -89,7 +89,9 @@ def build_schedule(skill: Skill) -> Schedule:
     return Schedule(tuple(knots), keyframes, {s: anchors(keyframes[s]) for s in Side})
 
 
-def interpolate_targets(schedule: Schedule, side: Side, solved: dict[int, np.ndarray], start: np.ndarray, k: int) -> np.ndarray:
+def interpolate_targets(
+    schedule: Schedule, side: Side, solved: dict[int, np.ndarray], start: np.ndarray, k: int
+) -> np.ndarray:
     """Joint target (7,) of ``side`` at knot ``k`` from the solved targets of its keyframes (index -> q).
 
     Keyframes not yet solved are ignored; before the first solved one the arm holds ``start``.

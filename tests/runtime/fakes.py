@@ -37,7 +37,7 @@ class GraspingFake(FakeBackend):
         start: Start pose relative to the ready pose.
     """
 
-    def __init__(self, layout: Mapping[str, SE3], start: StartPose = StartPose(), tactile: bool = True) -> None:
+    def __init__(self, layout: Mapping[str, SE3], start: StartPose = StartPose(), tactile: bool = True) -> None:  # noqa: B008
         contacts = _both_hands() if tactile else None
         super().__init__(FakeOptions(object_poses=dict(layout), contacts=contacts, time_constant_s=0.03))
         self.start = start

@@ -29,7 +29,7 @@ class ScriptedVerifier:
         return Decision(Verdict.FAILURE if len(self.calls) in self.fail_calls else Verdict.SUCCESS, "scripted")
 
 
-def _run(verifier, config, start=StartPose(), tactile=True):
+def _run(verifier, config, start=StartPose(), tactile=True):  # noqa: B008 - frozen
     task = get_task("hand_over")
     backend = GraspingFake(task.default_layout().poses, start, tactile=tactile)
     backend.connect()
@@ -87,7 +87,9 @@ def _hand_commands(tactile):
     backend.connect()
     perception = OracleEstimator(backend.object_poses, EXACT)
     config = RunConfig(navigate=False, tactile=tactile)
-    result = Executor(backend, perception, TargetSeekingPlanner(), AlwaysSucceeds(), config).run([task_skill("hand_over")])
+    result = Executor(backend, perception, TargetSeekingPlanner(), AlwaysSucceeds(), config).run(
+        [task_skill("hand_over")]
+    )
     return result, np.array([c[Side.RIGHT] for c in backend.hand_commands if Side.RIGHT in c])
 
 
@@ -117,9 +119,13 @@ def test_geometric_verifier_decisions():
     v = GeometricVerifier()
     T_ee = SE3.from_translation((0.4, 0.0, 0.0))
     rel = SE3.from_translation((0.05, 0.0, 0.0))
+
     def query(obj_xyz, carried=True, age=0.0):
         e = Expectation(Side.RIGHT, "cup", carried, rel, SE3.from_translation((0.45, 0.0, 0.0)))
-        return VerifierQuery(0.0, "pick", 0, (e,), {Side.RIGHT: T_ee}, {"cup": SE3.from_translation(obj_xyz)}, {"cup": age})
+        return VerifierQuery(
+            0.0, "pick", 0, (e,), {Side.RIGHT: T_ee}, {"cup": SE3.from_translation(obj_xyz)}, {"cup": age}
+        )
+
     assert v.verify(query((0.46, 0.0, 0.0))).verdict is Verdict.SUCCESS
     assert v.verify(query((0.52, 0.0, 0.0))).verdict is Verdict.UNCERTAIN
     assert v.verify(query((0.65, 0.0, 0.0))).verdict is Verdict.FAILURE
@@ -154,6 +160,7 @@ def test_a_cup_left_on_the_table_fails_the_step_even_without_demonstrated_holds(
     perception = OracleEstimator(backend.object_poses, EXACT)
     config = RunConfig(navigate=False, max_retries=0)
     result = Executor(backend, perception, TargetSeekingPlanner(), GeometricVerifier(), config).run(
-        [_jittered(task_skill("hand_over"))])
+        [_jittered(task_skill("hand_over"))]
+    )
     pick = next(s for s in result.steps if s.name == "pick cup")
     assert not pick.success and "left at its resting pose" in pick.detail, pick

@@ -15,20 +15,23 @@ from praxis_cli.runtime.navigation import (
 )
 
 
-@pytest.mark.parametrize("text,kind,amount,steps", [
-    ("The next action is move forward 75 cm.", NavKind.FORWARD, 75, 3),
-    ("The next action is move forward 60 cm.", NavKind.FORWARD, 50, 2),
-    ("The next action is move forward 100 cm.", NavKind.FORWARD, 100, 4),  # multiples of 25 are kept
-    ("The next action is move forward 0 cm.", NavKind.FORWARD, 0, 1),
-    ("The next action is move forward.", NavKind.FORWARD, 25, 1),
-    ("The next action is Move Forward 75 CM.", NavKind.FORWARD, 25, 1),  # amount regex is case-sensitive
-    ("The next action is turn left 30 degrees.", NavKind.TURN_LEFT, 30, 2),
-    ("The next action is turn right 40 degree.", NavKind.TURN_RIGHT, 45, 3),
-    ("The next action is move left 50 cm.", NavKind.LEFT, 50, 2),
-    ("stop", NavKind.STOP, 0, 0),
-    ("The next action is move forward 25 cm, then stop.", NavKind.STOP, 0, 0),  # stop is checked first
-    ("dance", NavKind.UNKNOWN, 0, 1),
-])
+@pytest.mark.parametrize(
+    "text,kind,amount,steps",
+    [
+        ("The next action is move forward 75 cm.", NavKind.FORWARD, 75, 3),
+        ("The next action is move forward 60 cm.", NavKind.FORWARD, 50, 2),
+        ("The next action is move forward 100 cm.", NavKind.FORWARD, 100, 4),  # multiples of 25 are kept
+        ("The next action is move forward 0 cm.", NavKind.FORWARD, 0, 1),
+        ("The next action is move forward.", NavKind.FORWARD, 25, 1),
+        ("The next action is Move Forward 75 CM.", NavKind.FORWARD, 25, 1),  # amount regex is case-sensitive
+        ("The next action is turn left 30 degrees.", NavKind.TURN_LEFT, 30, 2),
+        ("The next action is turn right 40 degree.", NavKind.TURN_RIGHT, 45, 3),
+        ("The next action is move left 50 cm.", NavKind.LEFT, 50, 2),
+        ("stop", NavKind.STOP, 0, 0),
+        ("The next action is move forward 25 cm, then stop.", NavKind.STOP, 0, 0),  # stop is checked first
+        ("dance", NavKind.UNKNOWN, 0, 1),
+    ],
+)
 def test_parse_matches_navila_evaluation(text, kind, amount, steps):
     a = parse_action(text)
     assert (a.kind, a.amount, a.steps) == (kind, amount, steps)
@@ -39,7 +42,12 @@ def test_snap_ties_go_to_the_smaller():
 
 
 def test_velocity_mapping_is_navila_bench():
-    assert velocity_plan(parse_action("The next action is move forward 75 cm.")) .__dict__ == {"vx": 0.5, "vy": 0.0, "yaw_rate": 0.0, "duration_s": 1.5}
+    assert velocity_plan(parse_action("The next action is move forward 75 cm.")).__dict__ == {
+        "vx": 0.5,
+        "vy": 0.0,
+        "yaw_rate": 0.0,
+        "duration_s": 1.5,
+    }
     turn = velocity_plan(parse_action("The next action is turn right 15 degrees."))
     assert turn.yaw_rate == pytest.approx(-math.pi / 6) and turn.duration_s == 0.5
     unknown = velocity_plan(parse_action("hmm"))

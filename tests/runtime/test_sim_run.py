@@ -14,7 +14,7 @@ from praxis_cli.tasks import get_task, random_layout
 from tests.runtime.fakes import GraspingFake, task_skill
 
 
-def _sim_run(task_name, config, start=StartPose(), seed=None, **session):
+def _sim_run(task_name, config, start=StartPose(), seed=None, **session):  # noqa: B008 - frozen
     task = get_task(task_name)
     layout = task.default_layout() if seed is None else random_layout(task, np.random.default_rng(seed))
     backend = backends.make_backend("sim", task, layout, BackendOptions(seed=seed or 0, start=start))

@@ -17,7 +17,9 @@ def test_formulas():
     cfg = TactileConfig(tau_n=0.5, min_contacts=3, alpha=0.01, beta=1.0, f_min=1.5, f_max=5.0, mu=(0.8,) * 5, delta=0.2)
     c = contacts(np.array([0.6, 0.4, 1.0, 2.0, 0.0]), cfg.tau_n)
     assert c.tolist() == [True, False, True, True, False] and stable(c, 3) and not stable(c, 4)
-    assert stiffness(np.array([1.0, 9, 2.0, 3.0, 9]), np.array([1e-3, 1e-3, 1e-3, 1e-3, 1e-3]), c) == pytest.approx(2000.0)
+    assert stiffness(np.array([1.0, 9, 2.0, 3.0, 9]), np.array([1e-3, 1e-3, 1e-3, 1e-3, 1e-3]), c) == pytest.approx(
+        2000.0
+    )
     assert grasp_force(100.0, cfg) == 2.0 and grasp_force(1e6, cfg) == 5.0 and grasp_force(0.0, cfg) == 1.5
     targets = finger_targets(2.0, np.array([[0.0, 0.0], [3.0, 0.0], [0.0, 0.6], [0, 0], [0, 0]]), cfg)
     assert targets == pytest.approx([2.0, 5.0, 2.0, 2.0, 2.0])

@@ -21,7 +21,7 @@ from praxis_cli.backends.limits import (
     motor_joint_names,
     motor_positions_from_angles,
 )
-from praxis_cli.backends.sim.camera import HeadCameraRenderer, ensure_headless_gl
+from praxis_cli.backends.sim.camera import HeadCameraRenderer
 from praxis_cli.backends.sim.legs import standing_leg_posture
 from praxis_cli.backends.sim.options import SimOptions
 from praxis_cli.backends.sim.scene import HEAD_CAMERA, build_sim_spec
@@ -70,7 +70,6 @@ class MujocoSimBackend:
         """Build, compile and reset the simulation (idempotent)."""
         if self.model is not None:
             return
-        ensure_headless_gl()  # before the first ``import mujoco``, which picks the GL backend
         import mujoco
 
         try:

@@ -1,13 +1,11 @@
 """Head-camera rendering: RGB and depth (uint16 millimetres) from the MuJoCo camera at the D435i frame.
 
 The renderer is created on the first frame (offscreen OpenGL; headless machines need ``MUJOCO_GL=egl``,
-which :func:`ensure_headless_gl` sets when no display is available). Shadows and reflections are off unless
+which ``praxis_cli.headless`` sets when praxis is imported without a display). Shadows and reflections are off unless
 asked for: on CPU renderers they triple the frame time.
 """
 
 from __future__ import annotations
-
-import os
 
 import numpy as np
 
@@ -15,12 +13,6 @@ from praxis_cli.errors import BackendUnavailableError
 from praxis_cli.recording import Intrinsics
 
 MM_PER_M = 1000.0
-
-
-def ensure_headless_gl() -> None:
-    """Select EGL offscreen rendering when no display and no GL backend are configured."""
-    if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
-        os.environ["MUJOCO_GL"] = "egl"
 
 
 def depth_mm_from_m(depth_m: np.ndarray, depth_range_m: tuple[float, float]) -> np.ndarray:
@@ -49,7 +41,6 @@ class HeadCameraRenderer:
     def _open(self):  # noqa: ANN202
         import mujoco
 
-        ensure_headless_gl()
         try:
             r = mujoco.Renderer(self._model, self.intrinsics.height, self.intrinsics.width)
         except Exception as exc:  # noqa: BLE001 - GL setup fails with many exception types

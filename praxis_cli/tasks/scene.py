@@ -227,12 +227,12 @@ def _add_liquid(spec, owner: str, liquid: LiquidDef, T_world_object: SE3) -> Non
 
 
 def _attach_robot(spec) -> None:  # noqa: ANN001
-    """Attach praxis's own G1 + Revo2 MJCF (``praxis_cli/robots/data``), joint names unprefixed."""
+    """Attach praxis's own G1 + Revo2 MJCF (``praxis_cli/robots/data``); its names get the prefix ``g1/``."""
     import mujoco
 
     from praxis_cli.robots.files import shipped_mjcf_path
 
     robot = mujoco.MjSpec.from_file(str(shipped_mjcf_path()))
     frame = spec.worldbody.add_frame()
-    spec.attach(robot, frame=frame, prefix="")
+    spec.attach(robot, frame=frame, prefix="g1/")
     log.debug("attached G1 from %s", shipped_mjcf_path())

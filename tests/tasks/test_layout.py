@@ -57,4 +57,4 @@ def test_scene_with_robot_attaches_the_g1_at_pelvis_height() -> None:
     model = build_scene(task, task.default_layout(), with_robot=True).compile()
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
-    assert data.body("pelvis").xpos == pytest.approx([0.0, 0.0, 0.793])
+    assert data.body("g1/pelvis").xpos == pytest.approx([0.0, 0.0, 0.793])

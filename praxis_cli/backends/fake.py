@@ -14,7 +14,7 @@ import numpy as np
 
 from praxis_cli.backends.limits import (
     angles_from_motor_commands,
-    arm_joints,
+    body_targets,
     clip_command,
     hand_joints,
     motor_joint_names,
@@ -125,10 +125,7 @@ class FakeBackend:
         """Clip and queue ``command``; returns the clipped command."""
         self._require()
         sent = clip_command(command)
-        for side, q in sent.arm_q.items():
-            self._targets.update(zip(arm_joints(side), q.tolist(), strict=True))
-        if sent.waist_q is not None:
-            self._targets.update(zip(WAIST_JOINT_NAMES, sent.waist_q.tolist(), strict=True))
+        self._targets.update(body_targets(sent))
         for side, motors in sent.hand_motors.items():
             self._targets.update(_hand_targets(side, motors))
         self._base_command = sent.base

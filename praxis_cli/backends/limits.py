@@ -72,6 +72,16 @@ def arm_joints(side: Side) -> tuple[str, ...]:
     return arm_joint_names(side.value)
 
 
+def body_targets(sent: Command) -> dict[str, float]:
+    """Joint name -> target [rad] of the arm and waist joints a (clipped) command sets."""
+    targets: dict[str, float] = {}
+    for side, q in sent.arm_q.items():
+        targets.update(zip(arm_joints(side), q.tolist(), strict=True))
+    if sent.waist_q is not None:
+        targets.update(zip(WAIST_JOINT_NAMES, sent.waist_q.tolist(), strict=True))
+    return targets
+
+
 def motor_upper_rad(side: Side) -> np.ndarray:
     """(6,) joint angle [rad] at motor command 1000, per motor (0 maps to 0 rad)."""
     ranges = joint_ranges()

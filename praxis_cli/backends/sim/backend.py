@@ -16,6 +16,7 @@ import numpy as np
 from praxis_cli.backends.limits import (
     angles_from_motor_commands,
     arm_joints,
+    body_targets,
     clip_command,
     joint_ranges,
     motor_joint_names,
@@ -29,7 +30,7 @@ from praxis_cli.backends.sim.state import SimIndex, pelvis_pose, write_base
 from praxis_cli.backends.sim.tactile import FingertipTactile
 from praxis_cli.errors import BackendUnavailableError
 from praxis_cli.geometry import SE3, SO3, Side
-from praxis_cli.robots import FULL_JOINT_NAMES, WAIST_JOINT_NAMES
+from praxis_cli.robots import FULL_JOINT_NAMES
 from praxis_cli.runtime.interface import (
     CONTROL_DT_S,
     BaseState,
@@ -125,10 +126,7 @@ class MujocoSimBackend:
         """Clip ``command`` to the limits and queue it for the next tick; returns the clipped command."""
         self._require()
         sent = clip_command(command)
-        for side, q in sent.arm_q.items():
-            self._targets.update(zip(arm_joints(side), q.tolist(), strict=True))
-        if sent.waist_q is not None:
-            self._targets.update(zip(WAIST_JOINT_NAMES, sent.waist_q.tolist(), strict=True))
+        self._targets.update(body_targets(sent))
         for side, motors in sent.hand_motors.items():
             self._hand_targets[side] = angles_from_motor_commands(side, motors)
         self._base_command = sent.base

@@ -8,6 +8,7 @@ configurations. Success means both residuals are under tolerance at the returned
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
@@ -27,6 +28,8 @@ _NOMINAL_ARM = {"left": (0.0, 0.15, 0.0, 0.3, 0.0, 0.0, 0.0), "right": (0.0, -0.
 
 
 _MAX_STEP_RAD = 0.5
+_EYE6 = np.eye(6)
+_EYE6.setflags(write=False)
 """Largest joint change in one iteration [rad] (a trust region that keeps far targets from overshooting)."""
 
 
@@ -155,8 +158,15 @@ class ArmKinematics:
         """
         model, data, fid, _, lo, hi = self._arm(side)
         target = pin.SE3(target_T_robot_ee.rotation.matrix, target_T_robot_ee.translation)
-        q0 = self.nominal(side) if q_init is None else np.minimum(np.maximum(np.asarray(q_init, float), lo), hi)
+        if q_init is None:
+            q0 = self.nominal(side)
+        else:
+            q0 = np.maximum(np.asarray(q_init, float), lo)  # a fresh array, then clipped in place
+            np.minimum(q0, hi, out=q0)
         q, pos, rot, total = _dls(model, data, fid, target, q0, lo, hi, options)
+        if _within(pos, rot, options):  # the common, warm-started case
+            q.setflags(write=False)
+            return IKResult(True, q, pos, rot, total, 0)
         attempt, rng, best = 0, None, (q, pos, rot)
         while not _within(pos, rot, options) and attempt < options.max_restarts:
             attempt += 1
@@ -184,7 +194,7 @@ def _dls(
     Returns (q, position error [m], rotation error [rad], iterations).
 
     The loop is written for small per-call overhead (it runs once per keyframe, and in the 50 Hz loop):
-    squared residuals, an in-place damped diagonal and Eigen's Cholesky (``eigenpy.LLT``, already loaded
+    squared residuals, the damping added in place and Eigen's Cholesky (``eigenpy.LLT``, already loaded
     with pinocchio) on the 6x6 system. The step is ``dq = A^T (A A^T + lambda I)^-1 e`` with
     ``A = Jlog6(iMd^-1) J_local``.
     """
@@ -193,11 +203,13 @@ def _dls(
         pin.forwardKinematics, pin.computeJointJacobians, pin.updateFramePlacement, pin.log6, pin.Jlog6,
         pin.getFrameJacobian,
     )
-    oMf, local, dot = data.oMf, pin.LOCAL, np.dot
-    for iters in range(options.max_iterations + 1):
-        kinematics(model, data, q)
-        placement(model, data, fid)
-        iMd = oMf[fid].actInv(target)
+    local, dot = pin.LOCAL, np.dot
+    oMf = data.oMf[fid]  # a live reference: it follows every kinematics update of ``data``
+    kinematics(model, data, q)
+    placement(model, data, fid)
+    iters = 0
+    while True:
+        iMd = oMf.actInv(target)
         err = log6(iMd).vector  # (6,) (v, w) in the EE frame
         t, w = iMd.translation, err[3:]
         pos2, rot2 = dot(t, t), dot(w, w)
@@ -206,12 +218,15 @@ def _dls(
         jacobians(model, data)  # from the placements just computed
         a = jlog6(iMd.inverse()) @ frame_jacobian(model, data, fid, local)  # (6, n)
         m = a @ a.T
-        m.flat[::7] += options.damping + 1e-3 * (pos2 + rot2)
+        m += (options.damping + 1e-3 * (pos2 + rot2)) * _EYE6
         dq = a.T @ LLT(m).solve(err)
-        step = max(dq.max(), -dq.min())
+        step = abs(dq).max()
         if step > _MAX_STEP_RAD:
             dq *= _MAX_STEP_RAD / step
         q += dq
         np.maximum(q, lo, out=q)
         np.minimum(q, hi, out=q)
-    return q, float(np.sqrt(pos2)), float(np.sqrt(rot2)), iters
+        iters += 1
+        kinematics(model, data, q)
+        placement(model, data, fid)
+    return q, math.sqrt(pos2), math.sqrt(rot2), iters

@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from praxis_cli.geometry import SO3, Side  # noqa: E402
 from praxis_cli.perception.hands import HandOptions, tracks_from_observations  # noqa: E402
-from praxis_cli.perception.hands.estimator import observe, with_detector_offsets  # noqa: E402
+from praxis_cli.perception.hands.estimator import observations_from_detections, with_detector_offsets  # noqa: E402
 from praxis_cli.recording import ReadOptions, open_recording  # noqa: E402
 
 
@@ -99,21 +99,7 @@ def with_mediapipe(path: Path) -> list[str]:
             hands = landmarker.detect(frame.color_rgb, frame.t_ns)
             mid = time.perf_counter()
             timers["mediapipe"] += mid - now
-            frames.append(
-                [
-                    observe(
-                        len(t_ns),
-                        h.side,
-                        h.score,
-                        h.landmarks_px,
-                        frame.depth_mm,
-                        recording.intrinsics,
-                        options,
-                        h.world_landmarks_m,
-                    )
-                    for h in hands
-                ]
-            )
+            frames.append(observations_from_detections(hands, len(t_ns), frame.depth_mm, recording.intrinsics, options))
             t_ns.append(frame.t_ns)
             clock = time.perf_counter()
             timers["lift"] += clock - mid

@@ -136,6 +136,14 @@ def tracks_from_observations(
     return tracks
 
 
+def observations_from_detections(hands, index: int, depth_mm: np.ndarray, intrinsics, options: HandOptions) -> list:
+    """Depth-lifted observations of one frame's detected hands (frame ``index`` of the clip)."""
+    return [
+        observe(index, h.side, h.score, h.landmarks_px, depth_mm, intrinsics, options, h.world_landmarks_m)
+        for h in hands
+    ]
+
+
 class MediaPipeEstimator:
     """The default estimator: MediaPipe (video mode, two hands) on the color frames, lifted with the depth."""
 
@@ -148,21 +156,7 @@ class MediaPipeEstimator:
         with HandLandmarker(2, options.min_detection_confidence, model_file=options.model_path) as landmarker:
             for frame in recording.frames():
                 hands = landmarker.detect(frame.color_rgb, frame.t_ns)
-                frames.append(
-                    [
-                        observe(
-                            len(t_ns),
-                            h.side,
-                            h.score,
-                            h.landmarks_px,
-                            frame.depth_mm,
-                            k,
-                            options,
-                            h.world_landmarks_m,
-                        )
-                        for h in hands
-                    ]
-                )
+                frames.append(observations_from_detections(hands, len(t_ns), frame.depth_mm, k, options))
                 t_ns.append(frame.t_ns)
         if not frames:
             raise InvalidInputError(

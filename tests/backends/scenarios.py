@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from praxis_cli.backends.limits import arm_joints
 from praxis_cli.geometry import SE3, SO3, Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.runtime.interface import Backend, Command
@@ -40,7 +41,8 @@ def move_arm(backend: Backend, side: Side, q_from: np.ndarray, q_to: np.ndarray,
 
 
 def cup_grasp_waypoints(layout: Layout) -> list[np.ndarray]:
-    """Right-arm joint targets (7,) [rad]: pre-grasp 10 cm and 5 cm out, grasp, lifted 10 cm."""
+    """Right-arm joint targets (7,) [rad]: pre-grasp 10 cm and 5 cm out, grasp, lifted 10 cm, 10 cm above the
+    first pre-grasp (where the reach starts, so the hand comes down onto the pre-grasp clear of the cup)."""
     cup = layout["cup"].translation
     c, s = np.cos(GRASP_ROLL_RAD), np.sin(GRASP_ROLL_RAD)
     x, z = np.array([1.0, 0.0, 0.0]), np.array([0.0, c, -s])
@@ -49,6 +51,7 @@ def cup_grasp_waypoints(layout: Layout) -> list[np.ndarray]:
     grasp = SE3.from_rotation_translation(R, axis - GRASP_DEPTH_M * x - GRASP_PALM_M * z)
     targets = [SE3.from_translation(-off * z) @ grasp for off in (0.10, 0.05, 0.0)]
     targets.append(SE3.from_translation((0.0, 0.0, 0.10)) @ grasp)
+    targets.append(SE3.from_translation((0.0, 0.0, 0.10)) @ targets[0])
     kin, q, out = ArmKinematics(), None, []
     for T in targets:
         result = kin.solve_ik(T, "right", q_init=q)
@@ -58,14 +61,39 @@ def cup_grasp_waypoints(layout: Layout) -> list[np.ndarray]:
     return out
 
 
+MOTOR_OF_FINGER = (0, 2, 3, 4, 5)
+"""SDK motor index of each tactile finger (thumb, index, middle, ring, pinky)."""
+
+
+def close_to_contact(
+    backend: Backend, side: Side, thumb_aux: int, *, tau_n: float = 0.3, squeeze: int = 50, seconds: float = 2.0
+) -> None:
+    """Close every finger at 600 units/s until its pad reads more than ``tau_n`` [N], then hold it ``squeeze``
+    units past the position where it touched (the tactile stop a real Revo2 grasp of a paper cup needs)."""
+    cmd = np.array([0, thumb_aux, 0, 0, 0, 0], dtype=float)
+    touched = [False] * 5
+    for _ in range(round(seconds / 0.02)):
+        obs = backend.observe()
+        force, measured = obs.tactile[side].normal_force_n, obs.hand_motors[side]
+        for finger, motor in enumerate(MOTOR_OF_FINGER):
+            if not touched[finger] and force[finger] > tau_n:
+                touched[finger] = True
+                cmd[motor] = min(1000.0, measured[motor] + squeeze)
+            elif not touched[finger]:
+                cmd[motor] = min(1000.0, cmd[motor] + 600.0 * 0.02)
+        backend.command(Command({}, None, {side: np.round(cmd).astype(int)}, None))
+        backend.tick()
+
+
 def close_on_cup(backend: Backend, waypoints: list[np.ndarray]) -> None:
-    """Reach the cup with the hand open, then close it (2.0 + 1.6 + 1.0 s)."""
+    """Reach the cup with the hand open and the thumb opposed, then close to contact (2.5 + 1.6 + 2.0 s)."""
     backend.command(Command({}, None, {Side.RIGHT: OPEN_THUMB_OPPOSED}, None))
-    move_arm(backend, Side.RIGHT, np.zeros(7), waypoints[0], 1.5)
+    q_start = np.array([backend.observe().q[n] for n in arm_joints(Side.RIGHT)])
+    move_arm(backend, Side.RIGHT, q_start, waypoints[4], 1.5)
+    move_arm(backend, Side.RIGHT, waypoints[4], waypoints[0], 1.0)
     move_arm(backend, Side.RIGHT, waypoints[0], waypoints[1], 0.8)
     move_arm(backend, Side.RIGHT, waypoints[1], waypoints[2], 0.8)
-    backend.command(Command({}, None, {Side.RIGHT: CLOSED}, None))
-    hold(backend, 1.0)
+    close_to_contact(backend, Side.RIGHT, int(OPEN_THUMB_OPPOSED[1]))
 
 
 def press_fingertips_on_table(backend: Backend, xy: tuple[float, float] = (0.22, -0.26)) -> None:

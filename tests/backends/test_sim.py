@@ -44,7 +44,6 @@ def _tilt_deg(backend: MujocoSimBackend, name: str) -> float:
     return float(np.rad2deg(np.arccos(np.clip(z[2], -1.0, 1.0))))
 
 
-@pytest.mark.xfail(strict=True, reason="no Revo2 grasp of the cup found that lifts it upright (docs/SIMULATOR.md)")
 def test_lifted_cup_stays_upright():
     """The scripted grasp must lift the cup 8 cm without tipping it (tilt < 15 deg), held by >= 2 fingertips.
 

@@ -30,12 +30,10 @@ class SimOptions:
         base: Kinematic base controller response (its own ``seed`` is replaced by ``seed``).
         whole_body: Factory of the whole-body controller; None = :class:`KinematicBaseController`.
             The place a learned balance policy plugs in (docs/SIMULATOR.md).
-        arm_gravity_compensation: Compensate the arms' and hands' weight (a feed-forward torque, as a
-            real arm controller adds); off = pure PD. None (default) = only under a dynamic whole-body
-            controller: with the kinematic base the robot falls freely within each physics step and is put
-            back after it, so gravity moves no joint relative to the pelvis (the arms behave as perfectly
-            compensated) and MuJoCo's body gravcomp, which also lifts the falling arm against the free
-            base, would float the hand 1-3 cm above its target (see :meth:`compensates_gravity`).
+        arm_gravity_compensation: Compensate the arms' and hands' weight under a dynamic whole-body
+            controller (a feed-forward torque, as a real arm controller adds); off = pure PD. None (default)
+            = on. Under the kinematic base the whole robot is weightless regardless (the base controller
+            carries it): see :meth:`compensates_gravity` and docs/SIMULATOR.md "Gravity".
         shadows: Render shadows and reflections (about 3x slower on CPU renderers).
         depth_range_m: (min, max) valid depth [m]; outside it depth reads 0 (the D435i's min-Z and range).
         physics_timestep_s: MuJoCo time step [s]; a 50 Hz tick is ``round(0.02 / timestep)`` steps.
@@ -67,7 +65,10 @@ class SimOptions:
             raise InvalidInputError(f"depth_range_m is {self.depth_range_m}, expected 0 <= min < max")
 
     def compensates_gravity(self, kinematic_base: bool) -> bool:
-        """Whether the arms get body gravity compensation under a base that is ``kinematic_base``."""
+        """Whether the arms get body gravity compensation under a base that is ``kinematic_base``.
+
+        Under the kinematic base the scene compensates the whole robot instead (``scene._robot_spec``).
+        """
         if self.arm_gravity_compensation is None:
             return not kinematic_base
         return self.arm_gravity_compensation

@@ -14,6 +14,7 @@ import numpy as np
 
 from praxis_cli.backends.sim.actuators import add_position_actuators, all_actuators
 from praxis_cli.backends.sim.options import SimOptions
+from praxis_cli.backends.sim.state import PELVIS
 from praxis_cli.geometry import SE3, SO3
 from praxis_cli.recording import Intrinsics
 from praxis_cli.robots import g1_revo2_model, shipped_mjcf_path
@@ -80,10 +81,12 @@ def _robot_spec(options: SimOptions):  # noqa: ANN202
     import mujoco
 
     robot = mujoco.MjSpec.from_file(str(shipped_mjcf_path()))
-    compensate = options.compensates_gravity(options.make_whole_body().kinematic)
+    kinematic = options.make_whole_body().kinematic
+    if kinematic:
+        _compensate_gravity(robot.body(PELVIS))
     for side in ("left", "right"):
         _tune_hand(robot, side)
-        if compensate:
+        if not kinematic and options.compensates_gravity(kinematic):
             _compensate_gravity(robot.body(f"{side}_shoulder_pitch_link"))
     _add_head_camera(robot, options.intrinsics)
     return robot
@@ -112,7 +115,12 @@ def _tune_hand(robot, side: str) -> None:  # noqa: ANN001
 
 
 def _compensate_gravity(body) -> None:  # noqa: ANN001
-    """Gravity compensation of ``body``'s subtree (the arm controller's feed-forward, see SIMULATOR.md)."""
+    """Gravity compensation of ``body``'s subtree: the whole robot under the kinematic base, else the arms.
+
+    Under the kinematic base the robot must not fall within a physics step (the base is put back after it):
+    a falling robot whose hand touches a supported object is held up at the hand, and the arm's PD springs
+    climb by the step's fall every step (see SIMULATOR.md, "Gravity").
+    """
     for b in _subtree(body):
         b.gravcomp = 1.0
 

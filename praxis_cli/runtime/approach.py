@@ -19,8 +19,9 @@ from praxis_cli.kinematics import ArmKinematics, IKOptions
 from praxis_cli.runtime.schedule import CLOSED_SUM
 from praxis_cli.schema import Keyframe
 
-APPROACH_M = 0.04
-"""Length of the straight approach along the palm normal before a grasp [m]."""
+APPROACH_M = 0.10
+"""Length of the straight approach along the palm normal before a grasp [m]: the opposed Revo2 thumb stands
+9.7 cm out of the palm, and it is turned at the pre-grasp (``manipulation._waypoints``)."""
 STEP_M = 0.01
 """Spacing of the IK samples along the approach [m]."""
 SAME_POSE_M = 0.005
@@ -54,10 +55,15 @@ def approach_poses(T_from: SE3, T_grasp: SE3, approach_m: float = APPROACH_M, st
     """EE poses from ``T_from`` (excluded) to the pre-grasp, then straight along the palm normal to ``T_grasp``."""
     T_pre = T_grasp @ SE3.from_translation((0.0, 0.0, -approach_m))
     n_pre = max(1, math.ceil(_distance(T_from, T_pre) / (2.0 * step_m)))
-    n_in = max(1, math.ceil(approach_m / step_m))
+    n_in = straight_samples(approach_m, step_m)
     out = [interpolate(T_from, T_pre, j / n_pre) for j in range(1, n_pre + 1)]
     out += [T_grasp @ SE3.from_translation((0.0, 0.0, -approach_m * (1.0 - j / n_in))) for j in range(1, n_in + 1)]
     return out
+
+
+def straight_samples(approach_m: float = APPROACH_M, step_m: float = STEP_M) -> int:
+    """How many of :func:`approach_poses`' poses lie on the straight part (the last ones)."""
+    return max(1, math.ceil(approach_m / step_m))
 
 
 def joint_path(kin: ArmKinematics, side: str, q_start: np.ndarray, poses: list[SE3],
@@ -87,4 +93,4 @@ def _distance(a: SE3, b: SE3) -> float:
 
 
 __all__ = ["APPROACH_M", "LINE_TOLERANCE_M", "LINE_TOLERANCE_RAD", "SAME_POSE_M", "STEP_M", "approach_poses",
-           "is_grasp_approach", "joint_path"]
+           "is_grasp_approach", "joint_path", "straight_samples"]

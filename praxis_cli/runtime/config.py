@@ -29,6 +29,10 @@ class RunConfig:
         grasp_settle_s: Longest hold after a demonstrated closure while the fingers close to contact [s].
         reach_height: Let calibration lower the pelvis until the skill's keyframes are reachable.
         straight_approach: Enter each grasp keyframe straight along the palm normal (``runtime/approach.py``).
+        wrap_shift_m: How far back along ``{side}_ee`` x a wrap grasp's approach and closure keyframes go, so the
+            object sits that much farther along the Revo2 fingers than in the human hand [m]
+            (``runtime/grasp_mapping.py``); 0 replays the demonstrated wrist pose.
+        wrap_clearance_m: ... and how far back along its z (off the object) [m].
         instruction: Language instruction handed to the planner.
         calibration, tactile_config, safety, velocity, region, ik: Stage parameters.
     """
@@ -46,6 +50,8 @@ class RunConfig:
     grasp_settle_s: float = 1.0
     reach_height: bool = True
     straight_approach: bool = True
+    wrap_shift_m: float = 0.04
+    wrap_clearance_m: float = 0.01
     instruction: str = "walk to the table and stop where the objects are within reach"
     calibration: CalibrationConfig = field(default_factory=CalibrationConfig)
     tactile_config: TactileConfig = field(default_factory=TactileConfig)

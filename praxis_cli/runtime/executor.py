@@ -203,7 +203,8 @@ class Executor:
         if self.config.reach_height:
             feature = calibration_feature(demo_object_positions(skills[0]))
             shift = (cfg.x_ref_m - feature.x, cfg.y_ref_m - feature.y)
-            choice = reach_drop(skills[0], self.kin, self.config.ik, shift)
+            choice = reach_drop(skills[0], self.kin, self.config.ik, shift, wrap_shift_m=self.config.wrap_shift_m,
+                                wrap_clearance_m=self.config.wrap_clearance_m)
             drop = choice.drop_m
             self._event("calibration", f"pelvis {100 * drop:.0f} cm below the demonstrated height: {choice.reached}/"
                         f"{choice.total} anchored keyframes reachable ({choice.reached_at_zero} without)",
@@ -261,11 +262,14 @@ class Executor:
 
 
 READY_ARM_Q = {
-    Side.LEFT: np.array([0.0, 0.25, 0.0, -0.8, 0.0, 0.0, 0.0]),
-    Side.RIGHT: np.array([0.0, -0.25, 0.0, -0.8, 0.0, 0.0, 0.0]),
+    Side.LEFT: np.array([0.0, 0.25, 0.0, -0.8, 0.0, -0.5, 0.0]),
+    Side.RIGHT: np.array([0.0, -0.25, 0.0, -0.8, 0.0, -0.5, 0.0]),
 }
-"""Carry posture [rad] while walking and calibrating: forearms raised 45 deg, fingertips 0.3 m above the
-pelvis and no further forward than 0.38 m, clear of the table and of objects up to 20 cm tall on it."""
+"""Carry posture [rad] while walking and calibrating: forearms raised 45 deg and the hands pitched 30 deg up,
+no part of the hand lower than 0.29 m above the pelvis nor farther forward than 0.19 m, out of the head
+camera's view. Calibration lowers the pelvis up to 12 cm next to objects up to 20 cm tall on a table 5 cm
+below the standing pelvis: with the hands level (wrist pitch 0) the palm reached 0.3 m forward and came down
+onto Pour Water's bottle, knocking it over before manipulation began."""
 
 
 __all__ = ["READY_ARM_Q", "Executor", "demo_object_height", "demo_object_positions", "task_objects"]

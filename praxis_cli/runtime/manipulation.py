@@ -16,13 +16,14 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
-from praxis_cli.runtime.approach import approach_poses, is_grasp_approach, joint_path
+from praxis_cli.runtime.approach import approach_poses, is_grasp_approach, joint_path, straight_samples
 from praxis_cli.runtime.config import RunConfig
+from praxis_cli.runtime.grasp_mapping import grasp_episode, mapped_target
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
 from praxis_cli.runtime.loop import ControlLoop, arm_q
 from praxis_cli.runtime.regrounding import Anchor, relative_pose
 from praxis_cli.runtime.safety import stale
-from praxis_cli.runtime.schedule import Schedule, interpolate_targets
+from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule, interpolate_targets
 from praxis_cli.runtime.tactile import TactileRegulator
 from praxis_cli.runtime.trajectory import JointLimits, plan_path
 from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier, VerifierQuery
@@ -82,7 +83,9 @@ class SkillRunner:
             targets, why = self._targets(schedule, k, attempt, start)
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
-            motors = {s: grasp_feedforward(schedule.motors(s, k)) for s in schedule.sides}
+            motors = {s: grasp_feedforward(schedule.motors(s, k), _in_grasp(schedule, s, k)) for s in schedule.sides}
+            if k == 0:
+                self._enter_from_above(targets, height_m)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
             paths = self._approach_paths(schedule, k, targets)
             self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m, paths)
@@ -127,7 +130,8 @@ class SkillRunner:
             T_object = self._reference_pose(side, anchor.object, anchor.anchor_index, i, attempt, store)
             if T_object is None:
                 return f"stale perception: {anchor.object} not seen for {self.config.safety.stale_perception_s} s"
-            T_wrist = T_object @ anchor.T_object_ee
+            T_wrist = mapped_target(T_object @ anchor.T_object_ee, schedule.keyframes[side], i,
+                                    self.config.wrap_shift_m, self.config.wrap_clearance_m)
             candidates = [_through_held_object(kf, anchor, T_object, attempt.in_hand.get(side), T_wrist), T_wrist]
             if _away_from(anchor, side not in attempt.in_hand):
                 candidates.append(T_target)  # a waiting pose: as demonstrated when the re-grounded one is out of reach
@@ -192,6 +196,25 @@ class SkillRunner:
                                     {"waypoints": len(path)})
         return paths
 
+    def _enter_from_above(self, targets: dict[Side, np.ndarray], height_m: float) -> None:
+        """Before the first knot, bring each arm that is far from its target over it, ``ENTRY_LIFT_M`` higher.
+
+        From the carry posture (hands raised at the chest) a joint-space blend to a first target beside an
+        object swings the fingers down through it (Pour Water's 20 cm bottle was knocked over that way).
+        """
+        above = dict(targets)
+        for side, q in targets.items():
+            T = self.kin.forward(q, str(side))
+            here = self.kin.forward(self.loop.state.arm[side], str(side))
+            if np.linalg.norm(T.translation - here.translation) < 0.05:
+                continue
+            lifted = SE3.from_translation((0.0, 0.0, ENTRY_LIFT_M)) @ T
+            result = self.kin.solve_ik(lifted, str(side), q, self.config.ik)
+            if result.success:
+                above[side] = np.array(result.q)
+        if any(above[s] is not targets[s] for s in above):
+            self._move(above, {}, {}, 0.0, height_m)
+
     def _move(self, targets: dict[Side, np.ndarray], motors: dict[Side, np.ndarray], closed: dict[Side, bool],
               min_duration_s: float, height_m: float, paths: dict[Side, np.ndarray] | None = None) -> None:
         """One synchronised move of both arms and hands; an arm with a path in ``paths`` follows it."""
@@ -217,7 +240,8 @@ class SkillRunner:
         self._feedforward.update({s: np.asarray(v, float) for s, v in feedforward.items()})
         for side, ff in feedforward.items():
             reading = obs.tactile.get(side, TactileReading.zero())
-            result = self.regulators[side].step(ff, reading, closed.get(side, False), CONTROL_DT_S)
+            result = self.regulators[side].step(ff, reading, closed.get(side, False), CONTROL_DT_S,
+                                                obs.hand_motors.get(side))
             out[side] = result.motors.astype(float)
             if result.engaged:
                 self.tactile_log.append((obs.t_s, side, True, result.f_star))
@@ -325,36 +349,56 @@ def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: t
     return T_reference @ T_robot_ref.inverse() @ demo_held.to_se3() @ T_ee_held.inverse()
 
 
+ENTRY_LIFT_M = 0.20
+"""How far above its first target an arm enters a skill from the carry posture [m]."""
 THUMB_OPPOSITION_UNITS = 1000
-"""ThumbAux (motor 1) command of a shaped or closed hand: the Revo2 thumb fully rotated into opposition [units]."""
-SHAPED_SUM = 1000
-"""A hand whose six demonstrated motor commands sum to at least this is pre-shaped for a grasp or closed [units]
-(the relaxed open hand sums to ~400, a pre-grasp shape to ~1250, a closed grasp to > 1500)."""
+"""ThumbAux (motor 1) command of a grasping hand: the Revo2 thumb fully rotated into opposition [units]."""
 
 
-def grasp_feedforward(motors: np.ndarray) -> np.ndarray:
-    """The demonstrated motor command (6,), with the thumb in full opposition while the hand is shaped or closed.
+def grasp_feedforward(motors: np.ndarray, in_grasp: bool) -> np.ndarray:
+    """The demonstrated motor command (6,), with the Revo2 thumb in opposition and its fingers open for a grasp.
 
-    A human thumb's carpometacarpal rotation of a pre-grasp, power or pinch grasp (30-60 deg) retargets to a
-    third to two thirds of the Revo2's metacarpal range, which leaves its thumb beside the object instead of
-    against it (in simulation the paper cup slips out below ~900). Rotation toward opposition is what the grasp
-    needs, and it must happen before the hand reaches the object (rotating at the object pushes it away): a
-    shaped or closed hand's thumb rotation goes to its limit; a relaxed open hand keeps the demonstrated value.
+    A human thumb's carpometacarpal rotation of a power or pinch grasp (30-60 deg) retargets to a third to two
+    thirds of the Revo2's metacarpal range, which leaves its thumb beside the object instead of against it (in
+    simulation the paper cup slips out below ~900). Rotation toward opposition is what the grasp needs, and it
+    must happen away from the object: the opposed Revo2 thumb stands 9.7 cm out of the palm, so turned at a
+    demonstrated pre-grasp above a cup it knocks the cup over. ``in_grasp``: the knot approaches or closes a
+    grasp (``grasp_mapping.grasp_episode``; the straight approach shapes the hand by its pre-grasp). There an
+    open hand is the Revo2's pre-grasp, fingers straight and thumb opposed (a human pre-grasp curl of 15-30 deg
+    puts the Revo2 fingertips into the far side of a cup it approaches; the closure then comes from the
+    demonstrated command and the contact stops of the tactile regulator); a closed hand (motor sum >=
+    ``CLOSED_SUM``) keeps the opposition everywhere; otherwise the demonstrated value stands.
     """
     out = np.array(motors, dtype=float)
-    if out.sum() >= SHAPED_SUM:
+    closed = out.sum() >= CLOSED_SUM
+    if in_grasp and not closed:
+        out[[0, 2, 3, 4, 5]] = 0.0
+    if in_grasp or closed:
         out[1] = max(out[1], THUMB_OPPOSITION_UNITS)
     return out
 
 
+def _in_grasp(schedule: Schedule, side: Side, k: int) -> bool:
+    """Whether ``side``'s keyframe at knot ``k`` approaches or closes a grasp."""
+    i = schedule.knots[k].keyframes.get(side)
+    return i is not None and grasp_episode(schedule.keyframes[side], i) is not None
+
+
 def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]) -> np.ndarray:
-    """(m, 26) rows from ``start`` to ``end``, linear except the arms given a joint path (resampled to m rows)."""
+    """(m, 26) rows from ``start`` to ``end``, linear except the arms given a joint path (resampled to m rows).
+
+    The hand of an arm on an approach path is shaped by the pre-grasp (its command reaches ``end`` where the
+    straight part begins): an opposed Revo2 thumb turned at the object pushes it away.
+    """
     m = max([2, *(len(p) for p in paths.values())])
     rows = start + np.linspace(0.0, 1.0, m)[:, None] * (end - start)
     for side, path in paths.items():
         u = np.linspace(0.0, len(path) - 1.0, m)
         cols = slice(0, 7) if side is Side.LEFT else slice(7, 14)
         rows[:, cols] = np.array([np.interp(u, np.arange(len(path)), path[:, j]) for j in range(7)]).T
+        u_pre = max(1.0, len(path) - 1.0 - straight_samples())
+        hand = slice(14, 20) if side is Side.LEFT else slice(20, 26)
+        rows[:, hand] = start[hand] + np.minimum(1.0, u / u_pre)[:, None] * (end[hand] - start[hand])
     return rows
 
 
@@ -391,4 +435,4 @@ def _previous(solved: dict[int, np.ndarray], i: int) -> np.ndarray | None:
     return solved[max(earlier)] if earlier else None
 
 
-__all__ = ["SHAPED_SUM", "THUMB_OPPOSITION_UNITS", "AttemptOutcome", "SkillRunner", "grasp_feedforward"]
+__all__ = ["THUMB_OPPOSITION_UNITS", "AttemptOutcome", "SkillRunner", "grasp_feedforward"]

@@ -19,7 +19,8 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics, IKOptions
-from praxis_cli.schema import Keyframe, Skill
+from praxis_cli.runtime.grasp_mapping import mapped_target
+from praxis_cli.schema import Skill
 
 
 @dataclass(frozen=True)
@@ -39,18 +40,20 @@ class ReachChoice:
     reached_at_zero: int
 
 
-def _anchored(skill: Skill) -> list[tuple[Side, Keyframe]]:
+def _anchored(skill: Skill, wrap_shift_m: float, wrap_clearance_m: float) -> list[tuple[Side, SE3]]:
+    """Each object-anchored keyframe's EE target as the runner will solve it (wrap grasps mapped)."""
     out = []
-    for side, kfs in ((Side.LEFT, skill.arms.left), (Side.RIGHT, skill.arms.right)):
-        out += [(side, kf) for kf in kfs if kf.reference_object is not None and kf.T_object_ee is not None]
+    for side, kfs in ((Side.LEFT, list(skill.arms.left)), (Side.RIGHT, list(skill.arms.right))):
+        for i, kf in enumerate(kfs):
+            if kf.reference_object is not None and kf.T_object_ee is not None:
+                out.append((side, mapped_target(kf.T_robot_ee.to_se3(), kfs, i, wrap_shift_m, wrap_clearance_m)))
     return out
 
 
-def _reached(kin: ArmKinematics, keyframes: list[tuple[Side, Keyframe]], shift: np.ndarray, options: IKOptions) -> int:
+def _reached(kin: ArmKinematics, keyframes: list[tuple[Side, SE3]], shift: np.ndarray, options: IKOptions) -> int:
     """How many keyframes converge with their poses moved by ``shift`` (3,) [m], warm-started per arm."""
     count, warm = 0, {s: None for s in Side}
-    for side, kf in keyframes:
-        T = kf.T_robot_ee.to_se3()
+    for side, T in keyframes:
         target = SE3.from_rotation_translation(T.rotation, T.translation + shift)
         result = kin.solve_ik(target, str(side), warm[side], options)
         if result.success:
@@ -67,6 +70,8 @@ def reach_drop(
     max_drop_m: float = 0.19,
     step_m: float = 0.02,
     margin_m: float = 0.04,
+    wrap_shift_m: float = 0.0,
+    wrap_clearance_m: float = 0.0,
 ) -> ReachChoice:
     """The smallest pelvis drop at which every object-anchored keyframe is reachable (see the module docstring).
 
@@ -79,8 +84,10 @@ def reach_drop(
         step_m: Spacing of the candidate drops [m].
         margin_m: Extra drop beyond the smallest reaching one (within ``max_drop_m``), so that no keyframe sits
             at the edge of the workspace where the wrist runs into its limits [m].
+        wrap_shift_m: The run's grasp mapping along the EE x (``grasp_mapping.mapped_target``) [m].
+        wrap_clearance_m: ... and along its z [m].
     """
-    keyframes = _anchored(skill)
+    keyframes = _anchored(skill, wrap_shift_m, wrap_clearance_m)
     dx, dy = (float(v) for v in planar_shift_m)
     drops = np.arange(0.0, max_drop_m + 1e-9, step_m)
     best: tuple[int, float] | None = None

@@ -10,6 +10,14 @@ Closure to contact: a demonstrated closure is a human hand's finger angles, whic
 object (its fingers are shorter and stiffer: the paper cup needs about 1000 where the human angles give 680).
 While the grasp is held, a finger without contact keeps closing at ``seek_units_per_s`` until it touches
 (up to 1000), so the feed-forward is only where the closure starts.
+
+Contact stop: a finger stops where it touches. At its first contact (while closing or held) the finger's
+command is pinned ``contact_margin_units`` past its measured position there (its *cap*), and from then on the
+regulator moves the cap, not the feed-forward: the integral law above once the grasp is stable, at most
+``band_units`` below the contact position; re-seeking at ``seek_units_per_s`` if contact is lost. A human
+closure carried on past the contact point would otherwise squeeze the Revo2 fingers at full effort (40 N
+pinches tip a 10 g paper cup over in simulation). The cap is dropped when the demonstrated command opens
+more than twice the margin below the highest command it gave since the contact (a release).
 """
 
 from __future__ import annotations
@@ -42,6 +50,7 @@ class TactileConfig:
         band_units: Largest opening below the feed-forward motor command [units].
         seek_units_per_s: Closing speed of a finger without contact while the grasp is held [units/s].
         min_indentation_change_m: Smallest Δx used in a stiffness sample [m].
+        contact_margin_units: How far past its position at first contact a finger is commanded [units].
     """
 
     tau_n: float = 0.3
@@ -56,6 +65,7 @@ class TactileConfig:
     band_units: float = 100.0
     seek_units_per_s: float = 800.0
     min_indentation_change_m: float = 1e-5
+    contact_margin_units: float = 50.0
 
     def as_dict(self) -> dict[str, object]:
         """The parameters as a JSON-ready dict."""
@@ -97,6 +107,11 @@ class RegulatorState:
     """What the regulator remembers between ticks (one hand)."""
 
     offset_units: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    cap_units: np.ndarray = field(default_factory=lambda: np.full(6, np.nan))
+    contact_units: np.ndarray = field(default_factory=lambda: np.full(6, np.nan))
+    peak_ff_units: np.ndarray = field(default_factory=lambda: np.full(6, np.nan))
+    previous_ff_units: np.ndarray | None = None
+    last_units: np.ndarray | None = None
     previous: TactileReading | None = None
     kappa: float | None = None
     engaged: bool = False
@@ -134,23 +149,30 @@ class TactileRegulator:
         """Forget the grasp (on release or restart)."""
         self.state = RegulatorState()
 
-    def step(self, feedforward: np.ndarray, reading: TactileReading, closed: bool, dt: float) -> TactileOutput:
+    def step(self, feedforward: np.ndarray, reading: TactileReading, closed: bool, dt: float,
+             measured: np.ndarray | None = None) -> TactileOutput:
         """Regulate one tick.
 
         Args:
             feedforward: (6,) the demonstrated motor command at this tick.
             reading: The hand's tactile reading.
             closed: True once the demonstrated feed-forward closure has completed (the grasp keyframe reached
-                and the command not opening); False resets the regulator.
+                and the command not opening); False resets the regulator, except the contact stops.
             dt: Tick duration [s].
+            measured: (6,) measured motor positions [units]; None = the last command (where a contact
+                stop pins a finger).
         """
         c_cfg, st = self.config, self.state
         ff = np.asarray(feedforward, float)
         c = contacts(reading.normal_force_n, c_cfg.tau_n)
+        self._update_caps(ff, c, measured)
         if not closed:
+            pins = (st.cap_units, st.contact_units, st.peak_ff_units, st.previous_ff_units)
             self.reset()
-            self.state.previous = reading
-            return TactileOutput(_motors(ff), False, c, 0.0, np.zeros(5), None)
+            st = self.state
+            st.cap_units, st.contact_units, st.peak_ff_units, st.previous_ff_units = pins
+            st.previous = reading
+            return self._output(ff, False, c, 0.0, np.zeros(5))
         self._update_stiffness(reading, c)
         st.previous = reading
         seek = np.zeros(6)
@@ -158,7 +180,8 @@ class TactileRegulator:
             seek[motor] = 0.0 if c[finger] else c_cfg.seek_units_per_s * dt
         if not stable(c, c_cfg.min_contacts):
             self._offset(ff, seek)
-            return TactileOutput(_motors(ff + st.offset_units), False, c, 0.0, np.zeros(5), st.kappa)
+            self._move_caps(seek)
+            return self._output(ff, False, c, 0.0, np.zeros(5))
         st.engaged = True
         f_star = grasp_force(st.kappa if st.kappa is not None else 0.0, c_cfg)
         targets = finger_targets(f_star, reading.tangential_force_n, c_cfg)
@@ -166,7 +189,42 @@ class TactileRegulator:
         for finger, motor in enumerate(FINGER_MOTOR):
             seek[motor] += c_cfg.gain_units_per_n_s * error[finger] * dt
         self._offset(ff, seek)
-        return TactileOutput(_motors(ff + st.offset_units), True, c, f_star, targets, st.kappa)
+        self._move_caps(seek)
+        return self._output(ff, True, c, f_star, targets)
+
+    def _output(self, ff: np.ndarray, engaged: bool, c: np.ndarray, f_star: float,
+                targets: np.ndarray) -> TactileOutput:
+        """The command: each capped finger at its cap, the others at feed-forward plus offset."""
+        st = self.state
+        units = np.where(np.isnan(st.cap_units), ff + st.offset_units, st.cap_units)
+        st.last_units = units
+        return TactileOutput(_motors(units), engaged, c, f_star, targets, st.kappa)
+
+    def _update_caps(self, ff: np.ndarray, c: np.ndarray, measured: np.ndarray | None) -> None:
+        """Pin fingers at their first contact; drop a pin once the demonstration opens the finger.
+
+        A pin drops when the demonstrated command falls more than twice the margin below the highest one it
+        gave since that contact (a release); no new pin while the demonstrated command is opening.
+        """
+        st, margin = self.state, self.config.contact_margin_units
+        where = measured if measured is not None else st.last_units if st.last_units is not None else ff
+        prev_ff, st.previous_ff_units = st.previous_ff_units, ff
+        st.peak_ff_units = np.fmax(st.peak_ff_units, np.where(np.isnan(st.cap_units), np.nan, ff))
+        for finger, motor in enumerate(FINGER_MOTOR):
+            if ff[motor] < st.peak_ff_units[motor] - 2.0 * margin:
+                st.cap_units[motor] = st.contact_units[motor] = st.peak_ff_units[motor] = np.nan
+            opening = prev_ff is not None and ff[motor] < prev_ff[motor]
+            if c[finger] and np.isnan(st.cap_units[motor]) and not opening:
+                st.contact_units[motor] = float(where[motor])
+                st.cap_units[motor] = min(1000.0, float(where[motor]) + margin)
+                st.peak_ff_units[motor] = ff[motor]
+
+    def _move_caps(self, change: np.ndarray) -> None:
+        """Add ``change`` (6,) to the caps, kept between ``band_units`` below the contact and full closure."""
+        st = self.state
+        pinned = ~np.isnan(st.cap_units)
+        moved = np.clip(st.cap_units + change, st.contact_units - self.config.band_units, 1000.0)
+        st.cap_units = np.where(pinned, moved, np.nan)
 
     def _offset(self, feedforward: np.ndarray, change: np.ndarray) -> None:
         """Add ``change`` (6,) to the offset, kept between -band and full closure."""

@@ -50,12 +50,14 @@ class _RecordingFake(GraspingFake):
 
 
 def _approach_deviation(straight: bool) -> tuple[float, int]:
-    """Largest distance [m] of the commanded right EE from the grasp's palm-normal line within 4 cm of the grasp."""
+    """Largest distance [m] of the commanded right EE from the grasp's palm-normal line on its way in from the
+    pre-grasp distance (``APPROACH_M``), and the number of commands on that way."""
     task = get_task("hand_over")
     backend = _RecordingFake(task.default_layout().poses)
     backend.connect()
     perception = OracleEstimator(backend.object_poses, OracleConfig(position_noise_m=0.0, rotation_noise_rad=0.0))
-    config = RunConfig(navigate=False, max_retries=0, straight_approach=straight)
+    config = RunConfig(navigate=False, max_retries=0, straight_approach=straight, wrap_shift_m=0.0,
+                       wrap_clearance_m=0.0)  # the demonstrated grasp pose itself (grasp mapping: test_grasp_mapping)
     Executor(backend, perception, TargetSeekingPlanner(), AlwaysSucceeds(), config).run([task_skill("hand_over")])
     kin = ArmKinematics()
     T_grasp = task_skill("hand_over").arms.right[3].T_robot_ee.to_se3()
@@ -64,12 +66,12 @@ def _approach_deviation(straight: bool) -> tuple[float, int]:
                  key=lambda T: np.linalg.norm(T.translation - T_grasp.translation))  # the grasp as reached
     normal, p_grasp = T_near.rotation.as_matrix()[:, 2], T_near.translation
     rel = ee - p_grasp
-    along = rel @ normal
-    near = (along < 0.0) & (along > -0.8 * APPROACH_M) & (np.linalg.norm(rel, axis=1) < APPROACH_M)
-    off_line = np.linalg.norm(rel - along[:, None] * normal, axis=1)
-    first = int(np.argmax(near))
-    segment = slice(first, first + int(np.argmin(near[first:])) or None)  # the first pass into the grasp
-    return float(off_line[segment].max()), int(near[segment].sum())
+    dist = np.linalg.norm(rel, axis=1)
+    arrive = int(np.argmax(dist < 0.003))  # the first time the hand is at the grasp
+    start = int(np.flatnonzero(dist[:arrive] > 0.95 * APPROACH_M)[-1]) + 1  # ... entering from the pre-grasp distance
+    along = rel[start:arrive] @ normal
+    off_line = np.linalg.norm(rel[start:arrive] - along[:, None] * normal, axis=1)
+    return float(off_line.max()), arrive - start
 
 
 @pytest.mark.parametrize("straight", [True, False])

@@ -33,8 +33,22 @@ def test_regulator_squeezes_until_target_and_resets_on_open():
     for _ in range(20):
         out = reg.step(ff, weak, closed=True, dt=0.02)
     assert out.engaged and all(out.motors[[0, 2, 3, 4, 5]] > 700) and out.motors[1] == 700
-    opened = reg.step(ff, weak, closed=False, dt=0.02)
-    assert not opened.engaged and opened.motors.tolist() == [700] * 6
+    held = reg.step(ff, weak, closed=False, dt=0.02)
+    assert not held.engaged and held.motors.tolist() == out.motors.tolist()  # pinned where it touched
+    opened = reg.step(np.full(6, 550.0), weak, closed=False, dt=0.02)
+    assert not opened.engaged and opened.motors.tolist() == [550] * 6
+
+
+def test_a_closure_stops_where_each_finger_touches():
+    """The demonstrated ramp goes on to 900; a finger that touches at 400 stays 50 units past it."""
+    reg = TactileRegulator(TactileConfig(contact_margin_units=50.0))
+    touching = TactileReading(np.array([0.0, 1.0, 0.0, 0.0, 0.0]), np.zeros((5, 2)), np.zeros(5))
+    measured = np.full(6, 400.0)
+    outs = [reg.step(np.full(6, v), touching, closed=False, dt=0.02, measured=measured) for v in (400, 600, 900)]
+    assert [o.motors[2] for o in outs] == [450, 450, 450]  # index pinned
+    assert [o.motors[3] for o in outs] == [400, 600, 900]  # middle (no contact) follows the demonstration
+    released = [reg.step(np.full(6, v), touching, closed=False, dt=0.02, measured=measured) for v in (850, 700, 300)]
+    assert [o.motors[2] for o in released] == [450, 700, 300]  # released once it opens 100 below its peak
 
 
 def test_fingers_without_contact_close_until_they_touch():

@@ -1,0 +1,92 @@
+"""Human-to-Revo2 grasp mapping: where the robot hand must be for a demonstrated wrap grasp.
+
+A person wraps a cup or a bottle with its axis at the palm centre, about 4.5 cm from the wrist along the
+fingers (``tasks/grasps.py``). The Revo2 cannot: its opposed thumb stands out of the palm 3.5-5 cm along it
+and its finger MCP axes sit at 8.5 cm, so a cylinder at 4.5 cm is where the thumb is (in simulation it is
+pushed over as the thumb turns into opposition) and the fingers close beyond it. The Revo2's wrap holds the
+cylinder about 8 cm along the fingers, between the opposed thumb and the curling fingers (docs/RUNTIME.md,
+"Grasp mapping": side grasps rolled 0-75 deg lift the cup upright from 7-9.5 cm, none from 4.5-6 cm).
+
+So the keyframes from the approach into a wrap grasp up to its closure put ``{side}_ee`` ``wrap_shift_m``
+back along its own x (toward the wrist) from the demonstrated pose: the object ends up that much farther
+along the robot's fingers. After the closure the runner measures the grasp it achieved and replays the rest
+object-centrically, so later keyframes need no shift. A wrap is told from the demonstrated closure: the four
+fingers closed alike (a pinch or a hook is not shifted).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from praxis_cli.geometry import SE3
+from praxis_cli.runtime.approach import SAME_POSE_M, is_grasp_approach
+from praxis_cli.runtime.schedule import CLOSED_SUM
+from praxis_cli.schema import Keyframe
+
+WRAP_MIN_FINGER_UNITS = 300
+"""Each of index..pinky closes at least this far in a wrap [units]."""
+WRAP_FINGER_RATIO = 0.6
+"""... and the least closed finger at least this fraction of the most closed one."""
+WRAP_MIN_THUMB_AUX_UNITS = 300
+"""... with the thumb turned toward opposition at least this far (a hook keeps it beside the fingers)."""
+
+
+def is_wrap(motors: np.ndarray | list[int]) -> bool:
+    """Whether a demonstrated closure (6,) SDK order is a five-finger wrap (cup, bottle)."""
+    m = np.asarray(motors, dtype=float)
+    fingers = m[2:6]
+    return bool(
+        fingers.min() >= WRAP_MIN_FINGER_UNITS
+        and fingers.min() >= WRAP_FINGER_RATIO * fingers.max()
+        and m[1] >= WRAP_MIN_THUMB_AUX_UNITS
+    )
+
+
+def grasp_episode(keyframes: list[Keyframe], i: int) -> int | None:
+    """The closing keyframe of the grasp that keyframe ``i`` approaches or closes, else None.
+
+    An episode starts at a grasp approach (:func:`praxis_cli.runtime.approach.is_grasp_approach`) and runs
+    through the keyframes at the same pose up to the first closed one.
+    """
+    for j in range(i, -1, -1):
+        if _distance(keyframes[j], keyframes[i]) > SAME_POSE_M:
+            return None
+        if is_grasp_approach(keyframes, j):
+            return _closing(keyframes, j, i)
+        if j < i and _closed(keyframes[j]):
+            return None
+    return None
+
+
+def mapped_target(T_demo: SE3, keyframes: list[Keyframe], i: int, shift_m: float, clearance_m: float = 0.0) -> SE3:
+    """``T_demo`` of keyframe ``i``, mapped for the Revo2 if it belongs to a wrap episode.
+
+    Moved ``shift_m`` [m] back along its x and ``clearance_m`` [m] back along its z (off the object: the Revo2
+    palm face is 1.3 cm out of the EE frame where a human palm surface lies 1.2 cm from the wrist frame, so the
+    demonstrated pose presses the palm into a cup).
+    """
+    closing = grasp_episode(keyframes, i)
+    if closing is None or not is_wrap(keyframes[closing].motor_commands):
+        return T_demo
+    return T_demo @ SE3.from_translation((-shift_m, 0.0, -clearance_m))
+
+
+def _closing(keyframes: list[Keyframe], start: int, i: int) -> int | None:
+    for k in range(start + 1, len(keyframes)):
+        if _distance(keyframes[k], keyframes[start]) > SAME_POSE_M:
+            return None
+        if _closed(keyframes[k]):
+            return k if k >= i else None
+    return None
+
+
+def _closed(kf: Keyframe) -> bool:
+    return sum(kf.motor_commands) >= CLOSED_SUM
+
+
+def _distance(a: Keyframe, b: Keyframe) -> float:
+    return float(np.linalg.norm(a.T_robot_ee.to_se3().translation - b.T_robot_ee.to_se3().translation))
+
+
+__all__ = ["WRAP_FINGER_RATIO", "WRAP_MIN_FINGER_UNITS", "WRAP_MIN_THUMB_AUX_UNITS", "is_wrap", "mapped_target",
+           "grasp_episode"]

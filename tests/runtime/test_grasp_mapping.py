@@ -1,0 +1,40 @@
+"""The human-to-Revo2 grasp mapping (runtime/grasp_mapping.py) and the grasp's hand feed-forward."""
+
+import numpy as np
+import pytest
+
+from praxis_cli.runtime.grasp_mapping import grasp_episode, is_wrap, mapped_target
+from praxis_cli.runtime.manipulation import THUMB_OPPOSITION_UNITS, grasp_feedforward
+from tests.runtime.fakes import task_skill
+
+
+def test_a_wrap_is_five_fingers_closed_alike_with_the_thumb_turned_in():
+    assert is_wrap([508, 667, 681, 681, 681, 681])  # POWER around the cup
+    assert not is_wrap([593, 611, 557, 248, 186, 186])  # PINCH: ring and pinky barely closed
+    assert not is_wrap([200, 220, 700, 700, 700, 700])  # HOOK: thumb beside the fingers
+    assert not is_wrap([85, 56, 62, 62, 62, 62])  # open
+
+
+def test_the_episode_runs_from_the_approach_to_the_closure():
+    right = list(task_skill("hand_over").arms.right)  # 2 pre-grasp, 3 arrives open, 4 waits, 5 closes, 6 lifts
+    assert [grasp_episode(right, i) for i in range(8)] == [None, None, None, 5, 5, 5, None, None]
+
+
+@pytest.mark.parametrize("i, moved", [(2, False), (3, True), (5, True), (6, False)])
+def test_only_the_wrap_episode_moves_back_along_the_fingers_and_off_the_palm(i, moved):
+    right = list(task_skill("hand_over").arms.right)
+    T = right[i].T_robot_ee.to_se3()
+    out = mapped_target(T, right, i, 0.04, 0.01)
+    offset = (T.inverse() @ out).translation
+    assert offset == pytest.approx([-0.04, 0.0, -0.01] if moved else [0.0, 0.0, 0.0], abs=1e-12)
+    assert np.allclose(out.rotation.as_matrix(), T.rotation.as_matrix())
+    assert mapped_target(T, right, i, 0.0, 0.0).as_matrix() == pytest.approx(T.as_matrix())
+
+
+def test_a_grasping_hand_opens_its_fingers_and_opposes_its_thumb_until_it_closes():
+    pregrasp = np.array([169, 334, 186, 186, 186, 186])
+    assert grasp_feedforward(pregrasp, in_grasp=False).tolist() == pregrasp.tolist()  # shaped away from objects
+    assert grasp_feedforward(pregrasp, in_grasp=True).tolist() == [0, THUMB_OPPOSITION_UNITS, 0, 0, 0, 0]
+    closed = np.array([508, 667, 681, 681, 681, 681])
+    assert grasp_feedforward(closed, in_grasp=True).tolist() == [508, THUMB_OPPOSITION_UNITS, 681, 681, 681, 681]
+    assert grasp_feedforward(closed, in_grasp=False)[1] == THUMB_OPPOSITION_UNITS  # a held grasp keeps it

@@ -1,16 +1,18 @@
 """Compile speed: recording frames per second end to end, geometry only, per-stage times and peak RSS.
 
-    python benchmarks/bench_compile_speed.py [TASK ...] [--long-s 60] [--no-long] [--work DIR]
+    python benchmarks/bench_compile_speed.py [TASK ...] [--long-s 60] [--no-long] [--no-e2e] [--work DIR]
 
 1. End to end with MediaPipe on each sample demo (sample_demos/<task>.mcap): frames / wall seconds of
    ``compile_demo`` + ``write_outputs``, and where the time goes (decode, MediaPipe, lift, sides + fit,
    ArUco, keyframes, steps, objects at keyframes, verification, writing).
-2. Geometry only: the same demo copied with a recorded hand track (``write_hand_track``, from the
-   ground-truth landmarks with their camera-frame points, so no image is needed for the hands), compiled
-   with ``hand_track_topic``.
-3. Peak RSS of a long recording (the sample demos' frames concatenated to ``--long-s`` seconds, with the
-   hand track), one child process per mode (``ru_maxrss``), and its frames per second.
-Stage times come from wrapping the stage functions with timers (no change to the library).
+2. Geometry only: the same demo copied (every message byte for byte, ``tests/compile/gt_tracks.py``) with a
+   recorded hand track (from the ground-truth landmarks with their camera-frame points) and a recorded
+   object track (the ground-truth ``T_camera_object``), compiled with ``hand_track_topic`` and
+   ``object_track_topic``: no colour image is decoded (one depth image, the reader's alignment check).
+3. Peak RSS of a long recording (the sample demos' frames concatenated to ``--long-s`` seconds, with both
+   tracks), one child process per mode (``ru_maxrss``), and its frames per second.
+Stage times come from wrapping the stage functions with timers (no change to the library); a warm-up
+compile first loads the libraries, so no figure includes the interpreter or import start-up.
 """
 
 from __future__ import annotations
@@ -26,16 +28,15 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from praxis_cli.compile import CompileOptions, compile_demo, write_outputs  # noqa: E402
-from praxis_cli.geometry import Side  # noqa: E402
-from praxis_cli.perception.hands import TrackedHand, write_hand_track  # noqa: E402
+from praxis_cli.perception.hands import write_hand_track  # noqa: E402
+from praxis_cli.perception.objects import write_object_track  # noqa: E402
 from praxis_cli.recording import ReadOptions, RecordingWriter, open_recording  # noqa: E402
 from tests.compile.gt_hands import read_ground_truth  # noqa: E402
+from tests.compile.gt_tracks import OBJECT_TOPIC, copy_with_tracks, tracked_hands, tracked_objects  # noqa: E402
 
 TASKS = ("hand_over", "pour_water", "pull_drawer", "open_lid", "manipulate_pipette")
 TRACK_TOPIC = "/praxis/hand_track"
@@ -44,7 +45,8 @@ STAGES = (
     ("praxis_cli.recording.reader", "Recording.frames", "decode"),
     ("praxis_cli.perception.hands.mediapipe_landmarker", "HandLandmarker.detect", "mediapipe"),
     ("praxis_cli.perception.hands.estimator", "lift_landmarks", "lift"),
-    ("praxis_cli.perception.hands.estimator", "read_hand_track", "track read"),
+    ("praxis_cli.perception.hands.estimator", "read_hand_track", "hand track read"),
+    ("praxis_cli.perception.objects", "read_object_observations", "object track read"),
     ("praxis_cli.perception.hands.estimator", "assign_sides", "sides + fit"),
     ("praxis_cli.perception.hands.estimator", "fit_hand", "sides + fit"),
     ("praxis_cli.perception.objects.tracker", "ObjectTracker.observe", "aruco"),
@@ -101,9 +103,10 @@ def stage_timers():
             setattr(owner, name, original)
 
 
-def compile_timed(path: Path, task: str, out_dir: Path, track_topic: str | None = None) -> dict:
+def compile_timed(path: Path, task: str, out_dir: Path, track_topic: str | None = None,
+                  object_topic: str | None = None) -> dict:
     """One compile + write with stage times; returns frames, wall and stages [s]."""
-    options = CompileOptions(task=task, hand_track_topic=track_topic)
+    options = CompileOptions(task=task, hand_track_topic=track_topic, object_track_topic=object_topic)
     with stage_timers() as acc:
         t0 = time.perf_counter()
         result = compile_demo(path, options)
@@ -116,13 +119,8 @@ def compile_timed(path: Path, task: str, out_dir: Path, track_topic: str | None 
     return {"frames": result.report["frames"], "wall_s": wall, "stages": stages}
 
 
-def _tracked_hands(frame: dict) -> list[TrackedHand]:
-    return [TrackedHand(Side(h["side"]), 1.0, np.asarray(h["landmarks_px"]), np.asarray(h["landmarks_camera_m"]))
-            for h in frame["hands"] if h["in_view"]]
-
-
 def write_with_track(sources: list[Path], out: Path, duration_s: float | None = None) -> int:
-    """Copy the frames of ``sources`` (repeated up to ``duration_s``, time-shifted) with a ground-truth hand track.
+    """Copy the frames of ``sources`` (repeated up to ``duration_s``, time-shifted) with ground-truth tracks.
 
     Returns the number of frames written.
     """
@@ -141,7 +139,8 @@ def write_with_track(sources: list[Path], out: Path, duration_s: float | None = 
                     period = period or 66_666_667
                     t_ns = t0 + n * period
                     writer.write_rgbd(t_ns, frame.color_rgb, frame.depth_mm)
-                    write_hand_track(writer, t_ns, _tracked_hands(gt), TRACK_TOPIC)
+                    write_hand_track(writer, t_ns, tracked_hands(gt), TRACK_TOPIC)
+                    write_object_track(writer, t_ns, tracked_objects(gt), OBJECT_TOPIC)
                     n += 1
                     if duration_s is not None and n * period * 1e-9 >= duration_s:
                         return n
@@ -162,7 +161,7 @@ print(json.dumps({"rc": rc, "wall_s": time.perf_counter() - t, "rss_mb": rss_mb}
 def _child_rss(path: Path, task: str, out_dir: Path, track: bool) -> dict:
     """Compile in a fresh process; its wall time and peak RSS (``ru_maxrss``, KiB on Linux)."""
     argv = ["compile", str(path), "--task", task, "--out", str(out_dir / f"long_{track}.skill.json")]
-    argv += ["--hand-track-topic", TRACK_TOPIC] if track else []
+    argv += ["--hand-track-topic", TRACK_TOPIC, "--object-track-topic", OBJECT_TOPIC] if track else []
     proc = subprocess.run([sys.executable, "-c", _CHILD, str(ROOT), *argv], capture_output=True, text=True, check=False)
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
@@ -179,23 +178,25 @@ def main() -> None:
     parser.add_argument("tasks", nargs="*", default=list(TASKS))
     parser.add_argument("--long-s", type=float, default=60.0)
     parser.add_argument("--no-long", action="store_true")
+    parser.add_argument("--no-e2e", action="store_true", help="skip the MediaPipe runs (geometry only)")
     parser.add_argument("--work", type=Path, default=ROOT / "out" / "bench_compile_speed")
     args = parser.parse_args()
     args.work.mkdir(parents=True, exist_ok=True)
     demos = {t: ROOT / "sample_demos" / f"{t}.mcap" for t in args.tasks}
     totals: dict[str, list[float]] = {"e2e": [0, 0], "geom": [0, 0]}
     for task, path in demos.items():
-        for mode, track in (("e2e", None), ("geom", TRACK_TOPIC)):
-            src = path
-            if track:
-                src = args.work / f"{task}_track.mcap"
-                write_with_track([path], src)
+        copy_with_tracks(path, args.work / f"{task}_tracks.mcap")
+    warm = next(iter(demos))
+    compile_timed(args.work / f"{warm}_tracks.mcap", warm, args.work, TRACK_TOPIC, OBJECT_TOPIC)  # imports
+    for task, path in demos.items():
+        for mode, track in (("e2e", None), ("geom", TRACK_TOPIC))[1 if args.no_e2e else 0:]:
+            src = args.work / f"{task}_tracks.mcap" if track else path
             try:
-                run = compile_timed(src, task, args.work, track)
+                run = compile_timed(src, task, args.work, track, OBJECT_TOPIC if track else None)
             except Exception as err:  # noqa: BLE001 - a benchmark reports and goes on
                 print(f"{task} {mode}: {type(err).__name__}: {err}")
                 continue
-            _print_run(f"{task} {'MediaPipe' if mode == 'e2e' else 'recorded track'}", run)
+            _print_run(f"{task} {'MediaPipe' if mode == 'e2e' else 'recorded tracks'}", run)
             totals[mode][0] += run["frames"]
             totals[mode][1] += run["wall_s"]
     for mode, (frames, wall) in totals.items():
@@ -208,7 +209,7 @@ def main() -> None:
         task = next(t for t in args.tasks if t != "open_lid")
         for track in (False, True):
             r = _child_rss(long_path, task, args.work, track)
-            print(f"{args.long_s:.0f} s recording ({n} frames, {task}) {'recorded track' if track else 'MediaPipe'}: "
+            print(f"{args.long_s:.0f} s recording ({n} frames, {task}) {'recorded tracks' if track else 'MediaPipe'}: "
                   f"rc {r['rc']}, {r['wall_s']:.1f} s = {n / r['wall_s']:.1f} fps, peak RSS {r['rss_mb']:.0f} MB")
     print(f"(this process peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB)")
 

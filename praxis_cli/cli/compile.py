@@ -52,6 +52,9 @@ def compile_cmd(
     intrinsics: Annotated[Path | None, typer.Option("--intrinsics", help="Colour intrinsics JSON.")] = None,
     hand_model: Annotated[Path | None, typer.Option("--hand-model", help="MediaPipe hand model file.")] = None,
     hand_track_topic: Annotated[str | None, typer.Option("--hand-track-topic", help="Recorded hand track.")] = None,
+    object_track_topic: Annotated[
+        str | None, typer.Option("--object-track-topic", help="Recorded object track (instead of ArUco).")
+    ] = None,
     strict: Annotated[bool, typer.Option("--strict", help="Any dropped keyframe is an error (exit 4).")] = False,
     seed: Annotated[int, typer.Option("--seed", help="Seed of every random choice.")] = 0,
     json_output: Annotated[bool, typer.Option("--json", help="Print a JSON summary on stdout.")] = False,
@@ -59,12 +62,14 @@ def compile_cmd(
     """Compile one egocentric RGB-D demonstration into a verified keyframe skill.
 
     Exit 0 on success, 3 for bad input (no hands, a marker never seen, no depth at the wrist,
-    inconsistent handedness, unreadable recording), 4 when --strict and a keyframe was dropped.
+    inconsistent handedness, unreadable recording, a missing, empty or malformed track topic or one naming
+    an unknown object), 4 when --strict and a keyframe was dropped.
     """
     from praxis_cli.compile import CompileOptions, compile_demo, write_outputs
 
     options = CompileOptions(task=task, extrinsic_file=extrinsic, intrinsics_file=intrinsics, hand_model=hand_model,
-                             hand_track_topic=hand_track_topic, strict=strict, seed=seed)
+                             hand_track_topic=hand_track_topic, object_track_topic=object_track_topic,
+                             strict=strict, seed=seed)
     with _progress(sys.stderr.isatty()) as progress:
         result = compile_demo(demo, options, progress=progress)
     write_outputs(result, out, report_dir)

@@ -38,10 +38,14 @@ def usable_sides(perception: Perception, options: CompileOptions) -> list[Side]:
 def check_wrist_depth(perception: Perception, sides: list[Side], options: CompileOptions) -> dict[str, float]:
     """Fraction of detected frames with no depth at the wrist pixel, per side.
 
+    Empty (not checked) when no frame was decoded: recorded hand and object tracks, depth not used.
+
     Raises:
         InvalidInputError: if a side exceeds ``max_depth_missing``.
     """
     intr, out = perception.intrinsics, {}
+    if perception.depth_valid is None:
+        return out
     for side in sides:
         track = perception.hands[side]
         idx = np.nonzero(track.detected)[0]
@@ -89,12 +93,18 @@ def check_handedness(T_robot_ee: Mapping[str, np.ndarray], options: CompileOptio
 
 
 def check_markers(task: Any, perception: Perception) -> None:
-    """Every task object's markers were seen at least once.
+    """Every task object was seen at least once (its markers, or in the recorded object track).
 
     Raises:
-        InvalidInputError: naming the first object never seen, its marker ids and the frames searched.
+        InvalidInputError: naming the first object never seen, its marker ids (or the track topic) and the
+            frames searched.
     """
+    source = perception.objects.source
     for obj in task.objects:
+        if perception.objects.seen(obj.name) == 0 and source.startswith("object-track"):
+            raise InvalidInputError(
+                f"object {obj.name!r} never seen: in none of the {len(perception.objects.detections)} messages "
+                f"of the {source}, expected in at least one")
         if perception.objects.seen(obj.name) == 0:
             ids = ", ".join(f"{m.dictionary} id {m.marker_id} ({m.size_m * 100:.1f} cm)" for m in obj.markers)
             raise InvalidInputError(

@@ -21,6 +21,8 @@ class CompileOptions:
         intrinsics_file: JSON colour intrinsics replacing the camera_info.
         hand_model: MediaPipe hand landmarker model file (default: the packaged one).
         hand_track_topic: Topic of a recorded hand track to use instead of running the detector.
+        object_track_topic: Topic of a recorded object track (``praxis.ObjectTrackFrame``, docs/RECORDINGS.md)
+            to use instead of ArUco on the colour images.
         strict: Any dropped keyframe is an error (exit 4).
         seed: Seed of every random choice (IK restarts, the hand fit).
         min_detection_rate: A hand detected in fewer of the frames is treated as absent (0..1).
@@ -38,6 +40,7 @@ class CompileOptions:
     intrinsics_file: Path | None = None
     hand_model: Path | None = None
     hand_track_topic: str | None = None
+    object_track_topic: str | None = None
     strict: bool = False
     seed: int = 0
     min_detection_rate: float = 0.2
@@ -51,7 +54,10 @@ class CompileOptions:
     repair: RepairOptions = field(default_factory=RepairOptions)
 
     def settings(self) -> dict[str, str | int | float | bool | None]:
-        """The resolved settings for the skill's provenance (file names only: no machine paths)."""
+        """The resolved settings for the skill's provenance (file names only: no machine paths).
+
+        ``object_track_topic`` is listed only when set (skills compiled with ArUco keep their bytes).
+        """
         flat: dict[str, str | int | float | bool | None] = {
             "task": self.task,
             "extrinsic_file": self.extrinsic_file.name if self.extrinsic_file else None,
@@ -65,6 +71,8 @@ class CompileOptions:
             "max_motor_step": self.max_motor_step,
             "hand_limits": self.hand_limits.value,
         }
+        if self.object_track_topic is not None:
+            flat["object_track_topic"] = self.object_track_topic
         for prefix, group in (("keyframes", self.keyframes), ("events", self.events), ("repair", self.repair)):
             flat.update({f"{prefix}.{k}": v for k, v in asdict(group).items()})
         return dict(sorted(flat.items()))

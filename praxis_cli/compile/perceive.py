@@ -3,6 +3,8 @@
 The hand estimator (``praxis_cli.perception.hands.estimate_hands`` by default, or any object with an
 ``estimate(recording, options)`` method) receives a view of the recording whose ``frames()`` also feeds
 each frame to the ArUco tracker and keeps a coarse depth-validity mask, so images are decoded once.
+With a recorded object track (``options.object_track_topic``) ArUco does not run; when the hand estimator
+does not read the frames either (a recorded hand track with camera-frame points), no image is decoded.
 """
 
 from __future__ import annotations
@@ -29,8 +31,9 @@ class Perception:
 
     Attributes:
         hands: side -> hand track (``HandTrack`` of the interface; a side never seen is absent).
-        objects: ArUco observations per object (camera frame).
-        depth_valid: (F, H/8, W/8) bool, depth present at the centre of each 8x8 cell of each frame.
+        objects: Object observations (ArUco or the recorded object track; camera frame).
+        depth_valid: (F, H/8, W/8) bool, depth present at the centre of each 8x8 cell of each frame; None
+            when no frame was decoded (recorded hand and object tracks: depth was not used).
         frame_count: Frames in the recording.
         T_robot_camera: (4, 4) colour optical frame in the robot frame.
         intrinsics: The recording's colour intrinsics (``praxis_cli.recording.Intrinsics``).
@@ -39,7 +42,7 @@ class Perception:
 
     hands: Mapping[Side, Any]
     objects: ObjectObservations
-    depth_valid: np.ndarray
+    depth_valid: np.ndarray | None
     frame_count: int
     T_robot_camera: np.ndarray
     intrinsics: Any
@@ -95,14 +98,21 @@ def _default_estimator() -> Any:
 
 def perceive(recording: Any, task: Any, options: CompileOptions, estimator: Any = None,
              progress: ProgressFn | None = None) -> Perception:
-    """Run hand estimation and ArUco tracking over the recording in one decoding pass."""
+    """Run hand estimation and object tracking (ArUco, or the recorded object track) in one decoding pass.
+
+    Raises:
+        InvalidInputError: From the estimator, or an empty or malformed object track.
+        UnknownNameError: The object-track topic is missing, or names an object the task does not have.
+    """
     intr = recording.intrinsics
-    tracker = ObjectTracker(marker_specs(task), intr.K, intr.distortion)
+    recorded = _recorded_objects(recording, task, options)
+    tracker = None if recorded is not None else ObjectTracker(marker_specs(task), intr.K, intr.distortion)
     masks: list[np.ndarray] = []
     total = max(int(getattr(recording, "color_count", 0)), 1)
 
     def on_frame(frame: Any) -> None:
-        tracker.observe(frame.index, frame.color_rgb, frame.depth_mm)
+        if tracker is not None:
+            tracker.observe(frame.index, frame.color_rgb, frame.depth_mm)
         c = DEPTH_CELL_PX // 2
         masks.append(frame.depth_mm[c::DEPTH_CELL_PX, c::DEPTH_CELL_PX] > 0)
         if progress is not None:
@@ -110,12 +120,28 @@ def perceive(recording: Any, task: Any, options: CompileOptions, estimator: Any 
 
     tap = FrameTap(recording, on_frame)
     estimator = estimator or _default_estimator()
-    hands = estimator.estimate(tap, _maybe_options(options))
-    for _ in tap.frames() if tap.count == 0 else ():
+    hands = dict(estimator.estimate(tap, _maybe_options(options)))
+    for _ in tap.frames() if tap.count == 0 and tracker is not None else ():
         pass
-    depth_valid = np.stack(masks) if masks else np.zeros((0, 1, 1), dtype=bool)
-    return Perception(dict(hands), tracker.result(), depth_valid, tap.count,
+    depth_valid = (np.stack(masks) if masks else np.zeros((0, 1, 1), dtype=bool)) if tap.count else None
+    objects = recorded if tracker is None else tracker.result()
+    return Perception(hands, objects, depth_valid, tap.count or _track_frames(hands, recording),
                       recording.T_robot_camera.as_matrix(), intr, intr.frame_id)
+
+
+def _recorded_objects(recording: Any, task: Any, options: CompileOptions) -> ObjectObservations | None:
+    """The recorded object track's observations, or None without ``options.object_track_topic``."""
+    if options.object_track_topic is None:
+        return None
+    from praxis_cli.perception.objects import read_object_observations
+
+    return read_object_observations(recording.path, options.object_track_topic, [o.name for o in task.objects])
+
+
+def _track_frames(hands: Mapping[Side, Any], recording: Any) -> int:
+    """Frames of the clip when none was decoded: the hand tracks' length (one per colour frame)."""
+    lengths = [len(track.t_s) for track in hands.values()]
+    return max(lengths) if lengths else int(getattr(recording, "color_count", 0))
 
 
 def _maybe_options(options: CompileOptions) -> Any:

@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import functools
 import itertools
+import warnings
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import coal
 import numpy as np
 import pinocchio as pin
 
-from praxis_cli.kinematics.pin_model import full_model, to_pinocchio_q
+from praxis_cli.kinematics.pin_model import full_model, full_q_indices
 from praxis_cli.robots.assembly import FULL_JOINT_NAMES, g1_revo2_model
 from praxis_cli.robots.collision_filter import CollisionFilter, load_collision_filter
 from praxis_cli.robots.model import Box, Capsule, Primitive, RobotModel, z_to_direction
@@ -86,17 +88,43 @@ def _checker_parts(
     return model, geom, owners
 
 
+def _history_free(gdata: pin.GeometryData) -> None:
+    """Every collision request starts GJK from the default guess, never the previous query's.
+
+    pinocchio turns coal's (deprecated) ``enable_cached_gjk_guess`` on; with it each query starts from the
+    last one's simplex, so a result depends on the order of the queries (a distance in its last bits).
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        for request in gdata.collisionRequests:
+            request.enable_cached_gjk_guess = False
+            request.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
+
+
 class SelfCollisionChecker:
     """Self-collision checks over the full praxis body.
 
+    :meth:`in_collision` is memoised per configuration (the last ``cache_size`` distinct ``q_full``, compared
+    byte for byte): verification samples the same paths again in each repair round. Its GJK starts from the
+    default guess, not the previous query's, so a yes/no depends on ``q_full`` alone and the memo is exact.
+    :meth:`check` is not memoised: its distances keep pinocchio's cached GJK guess, which makes the last bits
+    of a clearance depend on the previous distance query (up to 1.4e-17 m), and the skills record them.
+
     Args:
         collision_filter: Pairs to skip; the committed filter by default.
+        cache_size: Configurations remembered (0: none).
     """
 
-    def __init__(self, collision_filter: CollisionFilter | None = None) -> None:
+    def __init__(self, collision_filter: CollisionFilter | None = None, cache_size: int = 4096) -> None:
         self.model, self.geometry, self._owners = _checker_parts(collision_filter)
         self._data = self.model.createData()
         self._gdata = pin.GeometryData(self.geometry)
+        _history_free(self._gdata)
+        idx = full_q_indices(self.model)
+        self._present, self._q_index = np.flatnonzero(idx >= 0), idx[idx >= 0]
+        self._neutral = pin.neutral(self.model)
+        self._hits: OrderedDict[bytes, bool] = OrderedDict()
+        self._cache_size = cache_size
 
     @property
     def num_pairs(self) -> int:
@@ -108,20 +136,38 @@ class SelfCollisionChecker:
         a, b = self._owners[pair.first], self._owners[pair.second]
         return (min(a, b), max(a, b))
 
+    def _pin_q(self, q_full: np.ndarray) -> np.ndarray:
+        """Pinocchio's (nq,) configuration of a praxis ``q_full`` (51,) (``pin_model.to_pinocchio_q``)."""
+        q = self._neutral.copy()
+        q[self._q_index] = q_full[self._present]
+        return q
+
     def in_collision(self, q_full: np.ndarray) -> bool:
         """Fast yes/no: is any checked pair in contact at ``q_full`` (51,) [rad] (FULL_JOINT_NAMES order)?"""
-        q = to_pinocchio_q(self.model, q_full)
-        return bool(pin.computeCollisions(self.model, self._data, self.geometry, self._gdata, q, True))
+        q_full = np.ascontiguousarray(q_full, dtype=np.float64)
+        key = q_full.tobytes()
+        if key in self._hits:
+            self._hits.move_to_end(key)
+            return self._hits[key]
+        hit = bool(pin.computeCollisions(self.model, self._data, self.geometry, self._gdata, self._pin_q(q_full), True))
+        if self._cache_size > 0:
+            self._hits[key] = hit
+            if len(self._hits) > self._cache_size:
+                self._hits.popitem(last=False)
+        return hit
 
     def check(self, q_full: np.ndarray) -> CollisionReport:
         """Colliding pairs and minimum clearance at ``q_full`` (51,) [rad] (FULL_JOINT_NAMES order)."""
-        q = to_pinocchio_q(self.model, q_full)
+        q = self._pin_q(np.asarray(q_full, dtype=np.float64))
         pin.updateGeometryPlacements(self.model, self._data, self.geometry, self._gdata, q)
-        pin.computeDistances(self.geometry, self._gdata)
-        dist = np.array([r.min_distance for r in self._gdata.distanceResults])
-        k = int(np.argmin(dist))
+        k = int(pin.computeDistances(self.geometry, self._gdata))  # the first pair of least distance
+        results = self._gdata.distanceResults
+        best = float(results[k].min_distance)
+        if best > 0.0:  # nothing in contact: no need to read every pair's distance
+            return CollisionReport(True, best, self._pair_links(k), ())
+        dist = np.array([r.min_distance for r in results])
         colliding = sorted({self._pair_links(i) for i in map(int, np.flatnonzero(dist <= 0.0))})
-        return CollisionReport(not colliding, float(dist[k]), self._pair_links(k), tuple(colliding))
+        return CollisionReport(not colliding, best, self._pair_links(k), tuple(colliding))
 
 
 def zero_configuration() -> np.ndarray:

@@ -203,7 +203,7 @@ def _dls(
         pin.forwardKinematics, pin.computeJointJacobians, pin.updateFramePlacement, pin.log6, pin.Jlog6,
         pin.getFrameJacobian,
     )
-    local, dot = pin.LOCAL, np.dot
+    local, dot, largest, absolute = pin.LOCAL, np.dot, np.maximum.reduce, np.absolute
     oMf = data.oMf[fid]  # a live reference: it follows every kinematics update of ``data``
     kinematics(model, data, q)
     placement(model, data, fid)
@@ -220,7 +220,7 @@ def _dls(
         m = a @ a.T
         m += (options.damping + 1e-3 * (pos2 + rot2)) * _EYE6
         dq = a.T @ LLT(m).solve(err)
-        step = abs(dq).max()
+        step = largest(absolute(dq))
         if step > _MAX_STEP_RAD:
             dq *= _MAX_STEP_RAD / step
         q += dq

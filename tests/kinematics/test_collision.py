@@ -72,3 +72,28 @@ def test_filter_contains_adjacent_and_hand_pairs_only_by_rule() -> None:
     assert ("left_hand_base_link", "right_hand_base_link") not in reasons
     assert not any(a.startswith("left_") and b.startswith("right_") for a, b in filt.pairs)
     assert ("pelvis", "torso_link") in reasons
+
+
+def _random_configurations(n: int, seed: int = 3) -> list[np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return [rng.uniform(-1.2, 1.2, len(FULL_JOINT_NAMES)) * (k % 3) / 2 for k in range(n)]
+
+
+def test_memoised_yes_no_answers_equal_fresh_queries_in_any_order() -> None:
+    qs = _random_configurations(40)
+    memo, fresh = SelfCollisionChecker(), SelfCollisionChecker(cache_size=0)
+    forward = [memo.in_collision(q) for q in qs]
+    assert [memo.in_collision(q) for q in reversed(qs)] == forward[::-1]
+    assert [fresh.in_collision(q) for q in qs] == forward
+    assert any(forward) and not all(forward)
+
+
+def test_report_agrees_with_every_pair_distance() -> None:
+    checker = SelfCollisionChecker()
+    for q in _random_configurations(30):
+        report = checker.check(q)
+        dist = np.array([r.min_distance for r in checker._gdata.distanceResults])
+        assert report.min_clearance_m == dist.min()
+        assert report.closest_pair == checker._pair_links(int(np.argmin(dist)))
+        assert report.collision_free == (dist.min() > 0.0) == (not report.colliding_pairs)
+        assert report.collision_free == (not checker.in_collision(q))

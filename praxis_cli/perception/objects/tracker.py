@@ -55,12 +55,14 @@ class ObjectObservations:
     Attributes:
         frames: object -> (M,) frame indices where it was seen, increasing.
         T_camera_object: object -> (M, 4, 4) poses in the camera optical frame [m].
-        detections: (F,) number of markers detected per processed frame.
+        detections: (F,) number of markers (or, from a recorded track, objects) detected per frame.
+        source: Where the poses came from, for messages: ``ArUco markers`` or ``object-track topic T``.
     """
 
     frames: dict[str, np.ndarray]
     T_camera_object: dict[str, np.ndarray]
     detections: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    source: str = "ArUco markers"
 
     def seen(self, name: str) -> int:
         """How many frames the object was seen in."""

@@ -333,7 +333,7 @@ def fit_hand(
     R0, t0, angles0 = initial_state(obs, side, bones0)
     problem = build_problem(obs, intrinsics, side, options, bones0, dt_s)
     start = State(R0, t0, np.deg2rad(angles0), np.zeros(len(bones0)))
-    state = solve(problem, start, options.iterations)
+    state = _solver(options)(problem, start, options.iterations)
     keypoints, _, _ = landmarks(problem, state)
     return _result(
         obs,
@@ -345,6 +345,15 @@ def fit_hand(
         joints(problem, state),
         np.rad2deg(state.angles),
     )
+
+
+def _solver(options: FitOptions):
+    """The Levenberg-Marquardt of ``options.solver`` (the torch one imported here: torch loads lazily)."""
+    if options.solver == "numpy":
+        return solve
+    from praxis_cli.perception.hands import fit_torch
+
+    return fit_torch.solve
 
 
 def _result(obs, intrinsics, bones, R, t, keypoints, points, angles) -> FitResult:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Literal, Protocol
 
 import numpy as np
 
@@ -113,6 +113,9 @@ class FitOptions:
             keypoint lies on the heel of the palm, ...; ``fit.DETECTOR_OFFSET_M``); False for keypoints at
             the joint centres (a skeleton, another tracker); None: on for MediaPipe's detections, off for a
             recorded hand track (:func:`.estimator.with_detector_offsets`).
+        solver: ``"numpy"`` (:mod:`.fit_solver`: closed-form Jacobians, MuJoCo's band Cholesky) or
+            ``"torch"`` (:mod:`.fit_torch`: autograd Jacobians, block cyclic reduction; loads torch on the
+            first fit, about 3x slower today): the same problem and the same steps (equal to ~1e-15).
     """
 
     iterations: int = 10
@@ -123,6 +126,7 @@ class FitOptions:
     angle_sigma_rad: float = 0.06
     bone_sigma: float = 0.08
     detector_offsets: bool | None = None
+    solver: Literal["numpy", "torch"] = "numpy"
 
 
 @dataclass(frozen=True)

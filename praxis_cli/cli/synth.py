@@ -27,6 +27,9 @@ def synth(
     layout: Annotated[str, typer.Option(help="default or random (seeded).")] = "default",
     raw: Annotated[bool, typer.Option("--raw", help="Raw Image messages instead of JPEG + compressedDepth.")] = False,
     jpeg_quality: Annotated[int, typer.Option("--jpeg-quality", help="JPEG quality 1..100.")] = 90,
+    lens_blur: Annotated[
+        float, typer.Option("--lens-blur", help="Colour lens blur sigma [px per 320 px of width]; 0 = sharp.")
+    ] = 1.0,
     duration: Annotated[float | None, typer.Option(help="Stop after this many seconds.")] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print a JSON summary on stdout.")] = False,
 ) -> None:
@@ -36,7 +39,8 @@ def synth(
 
     options = SynthOptions(seed=seed, hand_length_m=hand_length, skin_tone=skin_tone, lighting=lighting,
                            speed=speed, width=width, height=height, fps=fps, fov_scale=fov_scale, noise=noise,
-                           layout=layout, raw=raw, jpeg_quality=jpeg_quality, max_duration_s=duration)
+                           layout=layout, raw=raw, jpeg_quality=jpeg_quality, max_duration_s=duration,
+                           lens_blur=lens_blur)
     console = stderr_console()
 
     def progress(done: int, total: int) -> None:

@@ -92,3 +92,21 @@ def project(points_camera: np.ndarray, intrinsics: Intrinsics) -> np.ndarray:
     z = points_camera[:, 2:3]
     return np.hstack([intrinsics.fx * points_camera[:, :1] / z + intrinsics.cx,
                       intrinsics.fy * points_camera[:, 1:2] / z + intrinsics.cy])
+
+
+def lens_blur(rgb: np.ndarray, sigma_per_320_px: float) -> np.ndarray:
+    """The colour image through a Gaussian lens PSF (a real camera's softness; rendered edges are sharp).
+
+    Args:
+        rgb: (H, W, 3) uint8 image.
+        sigma_per_320_px: PSF sigma [px] per 320 px of image width; 0 returns ``rgb`` unchanged.
+
+    Returns:
+        (H, W, 3) uint8 blurred image (deterministic).
+    """
+    if sigma_per_320_px <= 0.0:
+        return rgb
+    import cv2
+
+    sigma = sigma_per_320_px * rgb.shape[1] / 320.0
+    return cv2.GaussianBlur(rgb, (0, 0), sigmaX=sigma, sigmaY=sigma, borderType=cv2.BORDER_REFLECT)

@@ -119,6 +119,7 @@ def synthesize(task_name: str, out_path: str | Path, options: SynthOptions | Non
             t0 = time.perf_counter()
             rgb, depth_m = renderer.render(state)
             render_s += time.perf_counter() - t0
+            rgb = cam.lens_blur(rgb, options.lens_blur)
             depth_m = d435_noise(depth_m, noise_rng) if options.noise else depth_m
             writer.write_rgbd(state.t_ns, rgb, depth_to_mm(depth_m))
             message = gt.frame_message(state, model, cam.T_robot_camera(), intrinsics, renderer.owner_image())

@@ -30,6 +30,8 @@ class SynthOptions:
         raw: Write raw ``Image`` messages instead of JPEG colour + compressedDepth.
         jpeg_quality: JPEG quality 1..100 of the colour stream.
         max_duration_s: Stop after this long [s] (None: the whole demonstration).
+        lens_blur: Gaussian lens blur of the colour image, sigma [px] per 320 px of image width (the same
+            softness at every resolution); 0 = the renderer's sharp image.
     """
 
     seed: int = 0
@@ -46,6 +48,7 @@ class SynthOptions:
     raw: bool = False
     jpeg_quality: int = 90
     max_duration_s: float | None = None
+    lens_blur: float = 1.0
 
     def __post_init__(self) -> None:
         if self.skin_tone not in SKIN_TONES:
@@ -58,6 +61,7 @@ class SynthOptions:
         _check_range("fps", self.fps, 1.0, MAX_FPS)
         _check_range("jpeg quality", self.jpeg_quality, 1, 100)
         _check_range("hand length [m]", self.hand_length_m, 0.12, 0.25)
+        _check_range("lens blur [px per 320 px]", self.lens_blur, 0.0, 4.0)
         if self.max_duration_s is not None:
             _check_range("max duration [s]", self.max_duration_s, 0.0, 600.0)
         if self.seed < 0:

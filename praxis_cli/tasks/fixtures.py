@@ -21,7 +21,7 @@ TABLE_THICKNESS = 0.03
 T_ROBOT_TABLE = SE3.from_translation((TABLE_CENTRE_X, 0.0, TABLE_TOP_Z))
 """The table frame: centre of the top surface, axes of the robot frame."""
 
-_WOOD = (0.62, 0.48, 0.34, 1.0)
+_LAMINATE = (0.80, 0.80, 0.78, 1.0)
 _LEG = (0.3, 0.3, 0.3, 1.0)
 
 
@@ -29,7 +29,7 @@ def table(marker_ids: tuple[int, int] = (0, 1)) -> ObjectDef:
     """The table as a fixed object, with two 5 cm markers on its top, far left and far right."""
     hx, hy = TABLE_SIZE[0] / 2.0, TABLE_SIZE[1] / 2.0
     leg_h = 0.74 - TABLE_THICKNESS
-    geoms = [box((hx, hy, TABLE_THICKNESS / 2.0), (0.0, 0.0, -TABLE_THICKNESS / 2.0), _WOOD)]
+    geoms = [box((hx, hy, TABLE_THICKNESS / 2.0), (0.0, 0.0, -TABLE_THICKNESS / 2.0), _LAMINATE)]
     for sx in (-1, 1):
         for sy in (-1, 1):
             xyz = (sx * (hx - 0.04), sy * (hy - 0.04), -TABLE_THICKNESS - leg_h / 2.0)

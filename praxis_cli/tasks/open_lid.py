@@ -45,7 +45,8 @@ def _lid_geoms() -> tuple[GeomDef, ...]:
 def _lid() -> ObjectDef:
     """The lid (50 g), resting on the box, pinched by its ribbon."""
     m = marker(3, 0.03, facing_up((-0.05, 0.0, LID_THICKNESS_M + 0.001)))
-    grasps = {"ribbon": top_grasp(LID_THICKNESS_M + 0.016, pitch_deg=15.0, drop_m=0.008)}
+    # Fingers turned 35 deg toward the middle of the table: the head camera sees them from the side.
+    grasps = {"ribbon": top_grasp(LID_THICKNESS_M + 0.016, pitch_deg=15.0, yaw_deg=35.0, drop_m=0.008)}
     return ObjectDef(
         "lid", "box lid with ribbon", _lid_geoms(), 0.05, 0.6, (m,), grasps=grasps, rests_on="box"
     )

@@ -18,9 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from praxis_cli.geometry import SE3
+from praxis_cli.geometry import SE3, Side
 from praxis_cli.runtime.approach import SAME_POSE_M, is_grasp_approach
-from praxis_cli.runtime.schedule import CLOSED_SUM
+from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule
 from praxis_cli.schema import Keyframe
 
 WRAP_MIN_FINGER_UNITS = 300
@@ -71,6 +71,39 @@ def mapped_target(T_demo: SE3, keyframes: list[Keyframe], i: int, shift_m: float
     return T_demo @ SE3.from_translation((-shift_m, 0.0, -clearance_m))
 
 
+THUMB_OPPOSITION_UNITS = 1000
+"""ThumbAux (motor 1) command of a grasping hand: the Revo2 thumb fully rotated into opposition [units]."""
+
+
+def grasp_feedforward(motors: np.ndarray, in_grasp: bool) -> np.ndarray:
+    """The demonstrated motor command (6,), with the Revo2 thumb in opposition and its fingers open for a grasp.
+
+    A human thumb's carpometacarpal rotation of a power or pinch grasp (30-60 deg) retargets to a third to two
+    thirds of the Revo2's metacarpal range, which leaves its thumb beside the object instead of against it (in
+    simulation the paper cup slips out below ~900). Rotation toward opposition is what the grasp needs, and it
+    must happen away from the object: the opposed Revo2 thumb stands 9.7 cm out of the palm, so turned at a
+    demonstrated pre-grasp above a cup it knocks the cup over. ``in_grasp``: the knot approaches or closes a
+    grasp (``grasp_mapping.grasp_episode``; the straight approach shapes the hand by its pre-grasp). There an
+    open hand is the Revo2's pre-grasp, fingers straight and thumb opposed (a human pre-grasp curl of 15-30 deg
+    puts the Revo2 fingertips into the far side of a cup it approaches; the closure then comes from the
+    demonstrated command and the contact stops of the tactile regulator); a closed hand (motor sum >=
+    ``CLOSED_SUM``) keeps the opposition everywhere; otherwise the demonstrated value stands.
+    """
+    out = np.array(motors, dtype=float)
+    closed = out.sum() >= CLOSED_SUM
+    if in_grasp and not closed:
+        out[[0, 2, 3, 4, 5]] = 0.0
+    if in_grasp or closed:
+        out[1] = max(out[1], THUMB_OPPOSITION_UNITS)
+    return out
+
+
+def in_grasp(schedule: Schedule, side: Side, k: int) -> bool:
+    """Whether ``side``'s keyframe at knot ``k`` approaches or closes a grasp."""
+    i = schedule.knots[k].keyframes.get(side)
+    return i is not None and grasp_episode(schedule.keyframes[side], i) is not None
+
+
 def _closing(keyframes: list[Keyframe], start: int, i: int) -> int | None:
     for k in range(start + 1, len(keyframes)):
         if _distance(keyframes[k], keyframes[start]) > SAME_POSE_M:
@@ -88,5 +121,14 @@ def _distance(a: Keyframe, b: Keyframe) -> float:
     return float(np.linalg.norm(a.T_robot_ee.to_se3().translation - b.T_robot_ee.to_se3().translation))
 
 
-__all__ = ["WRAP_FINGER_RATIO", "WRAP_MIN_FINGER_UNITS", "WRAP_MIN_THUMB_AUX_UNITS", "is_wrap", "mapped_target",
-           "grasp_episode"]
+__all__ = [
+    "THUMB_OPPOSITION_UNITS",
+    "WRAP_FINGER_RATIO",
+    "WRAP_MIN_FINGER_UNITS",
+    "WRAP_MIN_THUMB_AUX_UNITS",
+    "grasp_episode",
+    "grasp_feedforward",
+    "in_grasp",
+    "is_wrap",
+    "mapped_target",
+]

@@ -18,12 +18,12 @@ from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.runtime.approach import approach_poses, is_grasp_approach, joint_path, straight_samples
 from praxis_cli.runtime.config import RunConfig
-from praxis_cli.runtime.grasp_mapping import grasp_episode, mapped_target
+from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, mapped_target
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
 from praxis_cli.runtime.loop import ControlLoop, arm_q
 from praxis_cli.runtime.regrounding import Anchor, relative_pose
 from praxis_cli.runtime.safety import stale
-from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule, interpolate_targets
+from praxis_cli.runtime.schedule import Schedule, interpolate_targets
 from praxis_cli.runtime.tactile import TactileRegulator
 from praxis_cli.runtime.trajectory import JointLimits, plan_path
 from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier, VerifierQuery
@@ -83,9 +83,8 @@ class SkillRunner:
             targets, why = self._targets(schedule, k, attempt, start)
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
-            motors = {s: grasp_feedforward(schedule.motors(s, k), _in_grasp(schedule, s, k)) for s in schedule.sides}
-            if k == 0:
-                self._enter_from_above(targets, height_m)
+            motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k)) for s in schedule.sides}
+            self._enter_from_above(targets, _coming_in(schedule, k, attempt), height_m)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
             paths = self._approach_paths(schedule, k, targets)
             self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m, paths)
@@ -196,19 +195,21 @@ class SkillRunner:
                                     {"waypoints": len(path)})
         return paths
 
-    def _enter_from_above(self, targets: dict[Side, np.ndarray], height_m: float) -> None:
-        """Before the first knot, bring each arm that is far from its target over it, ``ENTRY_LIFT_M`` higher.
+    def _enter_from_above(self, targets: dict[Side, np.ndarray], sides: dict[Side, float], height_m: float) -> None:
+        """Bring each arm in ``sides`` that is far from its target over it first, ``sides[side]`` [m] higher.
 
         From the carry posture (hands raised at the chest) a joint-space blend to a first target beside an
-        object swings the fingers down through it (Pour Water's 20 cm bottle was knocked over that way).
+        object swings the fingers down through it (Pour Water's 20 cm bottle was knocked over that way), and so
+        does an empty hand's swing from its waiting pose to a demonstrated pre-grasp beside a tall object.
         """
         above = dict(targets)
-        for side, q in targets.items():
+        for side, lift_m in sides.items():
+            q = targets[side]
             T = self.kin.forward(q, str(side))
             here = self.kin.forward(self.loop.state.arm[side], str(side))
             if np.linalg.norm(T.translation - here.translation) < 0.05:
                 continue
-            lifted = SE3.from_translation((0.0, 0.0, ENTRY_LIFT_M)) @ T
+            lifted = SE3.from_translation((0.0, 0.0, lift_m)) @ T
             result = self.kin.solve_ik(lifted, str(side), q, self.config.ik)
             if result.success:
                 above[side] = np.array(result.q)
@@ -351,37 +352,22 @@ def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: t
 
 ENTRY_LIFT_M = 0.20
 """How far above its first target an arm enters a skill from the carry posture [m]."""
-THUMB_OPPOSITION_UNITS = 1000
-"""ThumbAux (motor 1) command of a grasping hand: the Revo2 thumb fully rotated into opposition [units]."""
+PREGRASP_LIFT_M = 0.10
+"""How far above a demonstrated pre-grasp an empty hand comes in from its waiting pose [m]."""
+def _coming_in(schedule: Schedule, k: int, attempt: _Attempt) -> dict[Side, float]:
+    """Side -> lift [m] for the arms that come in from above at knot ``k``.
 
-
-def grasp_feedforward(motors: np.ndarray, in_grasp: bool) -> np.ndarray:
-    """The demonstrated motor command (6,), with the Revo2 thumb in opposition and its fingers open for a grasp.
-
-    A human thumb's carpometacarpal rotation of a power or pinch grasp (30-60 deg) retargets to a third to two
-    thirds of the Revo2's metacarpal range, which leaves its thumb beside the object instead of against it (in
-    simulation the paper cup slips out below ~900). Rotation toward opposition is what the grasp needs, and it
-    must happen away from the object: the opposed Revo2 thumb stands 9.7 cm out of the palm, so turned at a
-    demonstrated pre-grasp above a cup it knocks the cup over. ``in_grasp``: the knot approaches or closes a
-    grasp (``grasp_mapping.grasp_episode``; the straight approach shapes the hand by its pre-grasp). There an
-    open hand is the Revo2's pre-grasp, fingers straight and thumb opposed (a human pre-grasp curl of 15-30 deg
-    puts the Revo2 fingertips into the far side of a cup it approaches; the closure then comes from the
-    demonstrated command and the contact stops of the tactile regulator); a closed hand (motor sum >=
-    ``CLOSED_SUM``) keeps the opposition everywhere; otherwise the demonstrated value stands.
+    Every arm at the first knot (``ENTRY_LIFT_M``), and an empty hand moving to the keyframe before a grasp
+    approach (``PREGRASP_LIFT_M``).
     """
-    out = np.array(motors, dtype=float)
-    closed = out.sum() >= CLOSED_SUM
-    if in_grasp and not closed:
-        out[[0, 2, 3, 4, 5]] = 0.0
-    if in_grasp or closed:
-        out[1] = max(out[1], THUMB_OPPOSITION_UNITS)
+    if k == 0:
+        return {s: ENTRY_LIFT_M for s in schedule.sides}
+    out = {}
+    for side, i in schedule.knots[k].keyframes.items():
+        kfs = schedule.keyframes[side]
+        if side not in attempt.in_hand and i + 1 < len(kfs) and is_grasp_approach(kfs, i + 1):
+            out[side] = PREGRASP_LIFT_M
     return out
-
-
-def _in_grasp(schedule: Schedule, side: Side, k: int) -> bool:
-    """Whether ``side``'s keyframe at knot ``k`` approaches or closes a grasp."""
-    i = schedule.knots[k].keyframes.get(side)
-    return i is not None and grasp_episode(schedule.keyframes[side], i) is not None
 
 
 def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]) -> np.ndarray:
@@ -435,4 +421,4 @@ def _previous(solved: dict[int, np.ndarray], i: int) -> np.ndarray | None:
     return solved[max(earlier)] if earlier else None
 
 
-__all__ = ["THUMB_OPPOSITION_UNITS", "AttemptOutcome", "SkillRunner", "grasp_feedforward"]
+__all__ = ["ENTRY_LIFT_M", "PREGRASP_LIFT_M", "AttemptOutcome", "SkillRunner"]

@@ -3,8 +3,13 @@
 import numpy as np
 import pytest
 
-from praxis_cli.runtime.grasp_mapping import grasp_episode, is_wrap, mapped_target
-from praxis_cli.runtime.manipulation import THUMB_OPPOSITION_UNITS, grasp_feedforward
+from praxis_cli.runtime.grasp_mapping import (
+    THUMB_OPPOSITION_UNITS,
+    grasp_episode,
+    grasp_feedforward,
+    is_wrap,
+    mapped_target,
+)
 from tests.runtime.fakes import task_skill
 
 

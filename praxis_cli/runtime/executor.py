@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -24,6 +24,7 @@ from praxis_cli.runtime.calibration import (
     calibration_feature,
     within_capture,
 )
+from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.interface import CONTROL_DT_S, Backend, BaseCommand
 from praxis_cli.runtime.log import NullRunLog, RunLog
@@ -74,17 +75,21 @@ class Executor:
         config: Run configuration.
         log: Run log (None: nothing recorded).
         navigation_perception: Estimator the planner sees targets through (None: ``perception``).
+        obstacles: Object name -> bounding cylinder (``clearance.object_bounds(task)``) that empty hands keep
+            clear of on their transit moves (None: no check).
     """
 
     def __init__(self, backend: Backend, perception: ObjectPoseEstimator, planner: Planner, verifier: Verifier,
                  config: RunConfig = RunConfig(), log: RunLog | None = None,  # noqa: B008 - frozen
-                 navigation_perception: ObjectPoseEstimator | None = None) -> None:
+                 navigation_perception: ObjectPoseEstimator | None = None,
+                 obstacles: Mapping[str, ObjectBounds] | None = None) -> None:
         self.timed = TimedBackend(backend)
         self.config, self.planner, self.verifier = config, planner, verifier
         self.log = log or NullRunLog()
         self.loop = ControlLoop(self.timed, perception, CommandLimiter(config.safety), self.log)
         self.navigation_perception = navigation_perception or perception
         self.kin = ArmKinematics()
+        self.obstacles = dict(obstacles or {})
         self.events: list[tuple[float, str, str]] = []
         self.retries = 0
         self._last_camera_s = -math.inf
@@ -214,7 +219,7 @@ class Executor:
     # --- stage 3 -------------------------------------------------------------------------------------
     def _manipulate(self, skill: Skill) -> tuple[list[StepResult], str]:
         schedule = build_schedule(skill)
-        runner = SkillRunner(self.loop, self.verifier, self.config, self.kin)
+        runner = SkillRunner(self.loop, self.verifier, self.config, self.kin, self.obstacles)
         height = self.loop.state.height_m
         t0 = self.loop.t_s
         outcome = runner.run(schedule, height)

@@ -10,13 +10,15 @@ advances, uncertain observes again, failure ends the attempt (the executor re-pe
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
-from praxis_cli.runtime.approach import approach_poses, is_grasp_approach, joint_path, straight_samples
+from praxis_cli.runtime.approach import APPROACH_M, approach_poses, is_grasp_approach, joint_path, straight_samples
+from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance, segment_clearance
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, mapped_target
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
@@ -60,8 +62,10 @@ class _Attempt:
 class SkillRunner:
     """Runs a schedule on the control loop (see the module docstring)."""
 
-    def __init__(self, loop: ControlLoop, verifier: Verifier, config: RunConfig, kin: ArmKinematics) -> None:
+    def __init__(self, loop: ControlLoop, verifier: Verifier, config: RunConfig, kin: ArmKinematics,
+                 obstacles: Mapping[str, ObjectBounds] | None = None) -> None:
         self.loop, self.verifier, self.config, self.kin = loop, verifier, config, kin
+        self.obstacles = dict(obstacles or {})
         self.regulators = {s: TactileRegulator(config.tactile_config) for s in Side}
         sc = config.safety
         n = 14 + 12
@@ -84,7 +88,11 @@ class SkillRunner:
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
             motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k)) for s in schedule.sides}
-            self._enter_from_above(targets, _coming_in(schedule, k, attempt), height_m)
+            self._use_robot_pregrasps(schedule, k, attempt, targets)
+            if k == 0:
+                self._enter_from_above(targets, {s: ENTRY_LIFT_M for s in schedule.sides}, height_m)
+            else:
+                self._clear_transits(schedule, k, attempt, targets, height_m)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
             paths = self._approach_paths(schedule, k, targets)
             self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m, paths)
@@ -215,6 +223,61 @@ class SkillRunner:
                 above[side] = np.array(result.q)
         if any(above[s] is not targets[s] for s in above):
             self._move(above, {}, {}, 0.0, height_m)
+
+    def _use_robot_pregrasps(self, schedule: Schedule, k: int, attempt: _Attempt,
+                             targets: dict[Side, np.ndarray]) -> None:
+        """Replace a demonstrated pre-grasp (the keyframe before a grasp approach) by the robot's own one.
+
+        A person's pre-grasp beside a tall object is too close for the larger Revo2 (Pour Water's bottle was
+        pushed there); the straight approach starts ``APPROACH_M`` back along the palm normal of the mapped
+        grasp anyway, so the hand goes there directly. Kept when that pose has no IK solution.
+        """
+        if not self.config.straight_approach:
+            return
+        for side, i in schedule.knots[k].keyframes.items():
+            kfs = schedule.keyframes[side]
+            if side in attempt.in_hand or i + 1 >= len(kfs) or not is_grasp_approach(kfs, i + 1):
+                continue
+            if self._solve(schedule, side, i + 1, attempt, store=False):
+                continue
+            T_grasp = self.kin.forward(attempt.solved[side][i + 1], str(side))
+            T_pre = T_grasp @ SE3.from_translation((0.0, 0.0, -APPROACH_M))
+            result = self.kin.solve_ik(T_pre, str(side), targets[side], self.config.ik)
+            if result.success:
+                targets[side] = np.array(result.q)
+
+    def _clear_transits(self, schedule: Schedule, k: int, attempt: _Attempt, targets: dict[Side, np.ndarray],
+                        height_m: float) -> None:
+        """Send an empty hand whose segment to knot ``k`` passes an object over it first (``clearance.py``)."""
+        objects = self._obstacle_poses()
+        lifts = {}
+        for side in schedule.knots[k].keyframes:
+            if side in attempt.in_hand or in_grasp(schedule, side, k) or not objects:
+                continue
+            q0, q1 = self.loop.state.arm[side], targets[side]
+            need = min(TRANSIT_CLEARANCE_M, hand_clearance(self.kin.forward(q1, str(side)), objects)[0] - 1e-3)
+            clearance, name = segment_clearance(self.kin, str(side), q0, q1, objects)
+            if clearance < need:
+                lifts[side] = self._lift_clearing(side, q0, q1, objects, need)
+                self.loop.log.event(self.loop.t_s, "manipulation", f"{side} passes over {name}",
+                                    {"clearance_m": clearance, "lift_m": lifts[side]})
+        self._enter_from_above(targets, {s: v for s, v in lifts.items() if v is not None}, height_m)
+
+    def _lift_clearing(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects, need: float) -> float | None:  # noqa: ANN001
+        """The lowest of ``TRANSIT_LIFTS_M`` whose two segments via the lifted target keep ``need`` [m]."""
+        T = self.kin.forward(q1, str(side))
+        for lift in TRANSIT_LIFTS_M:
+            result = self.kin.solve_ik(SE3.from_translation((0.0, 0.0, lift)) @ T, str(side), q1, self.config.ik)
+            if not result.success:
+                continue
+            qv = np.array(result.q)
+            if min(segment_clearance(self.kin, str(side), a, b, objects)[0] for a, b in ((q0, qv), (qv, q1))) >= need:
+                return lift
+        return None
+
+    def _obstacle_poses(self) -> dict[str, tuple[SE3, ObjectBounds]]:
+        poses = self.loop.state.estimate.poses
+        return {n: (poses[n], b) for n, b in self.obstacles.items() if n in poses}
 
     def _move(self, targets: dict[Side, np.ndarray], motors: dict[Side, np.ndarray], closed: dict[Side, bool],
               min_duration_s: float, height_m: float, paths: dict[Side, np.ndarray] | None = None) -> None:
@@ -352,24 +415,10 @@ def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: t
 
 ENTRY_LIFT_M = 0.20
 """How far above its first target an arm enters a skill from the carry posture [m]."""
-PREGRASP_LIFT_M = 0.10
-"""How far above a demonstrated pre-grasp an empty hand comes in from its waiting pose [m]."""
-def _coming_in(schedule: Schedule, k: int, attempt: _Attempt) -> dict[Side, float]:
-    """Side -> lift [m] for the arms that come in from above at knot ``k``.
-
-    Every arm at the first knot (``ENTRY_LIFT_M``), and an empty hand moving to the keyframe before a grasp
-    approach (``PREGRASP_LIFT_M``).
-    """
-    if k == 0:
-        return {s: ENTRY_LIFT_M for s in schedule.sides}
-    out = {}
-    for side, i in schedule.knots[k].keyframes.items():
-        kfs = schedule.keyframes[side]
-        if side not in attempt.in_hand and i + 1 < len(kfs) and is_grasp_approach(kfs, i + 1):
-            out[side] = PREGRASP_LIFT_M
-    return out
-
-
+TRANSIT_CLEARANCE_M = 0.03
+"""Least clearance of an empty hand from every object on a transit move before it goes over instead [m]."""
+TRANSIT_LIFTS_M = (0.06, 0.12, 0.20)
+"""Heights above its target [m] at which an empty hand may pass over to keep that clearance."""
 def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]) -> np.ndarray:
     """(m, 26) rows from ``start`` to ``end``, linear except the arms given a joint path (resampled to m rows).
 
@@ -421,4 +470,4 @@ def _previous(solved: dict[int, np.ndarray], i: int) -> np.ndarray | None:
     return solved[max(earlier)] if earlier else None
 
 
-__all__ = ["ENTRY_LIFT_M", "PREGRASP_LIFT_M", "AttemptOutcome", "SkillRunner"]
+__all__ = ["ENTRY_LIFT_M", "TRANSIT_CLEARANCE_M", "TRANSIT_LIFTS_M", "AttemptOutcome", "SkillRunner"]

@@ -16,6 +16,7 @@ from praxis_cli.errors import InvalidInputError
 from praxis_cli.perception.objects.base import ObjectPoseEstimator
 from praxis_cli.perception.objects.oracle import OracleConfig, OracleEstimator
 from praxis_cli.perception.objects.tracker import MarkerSpec
+from praxis_cli.runtime.clearance import object_bounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.executor import Executor, task_objects
 from praxis_cli.runtime.interface import Backend, StartPose
@@ -96,7 +97,7 @@ def run_skills(backend: Backend, task: TaskDefinition, skills: list[Skill], conf
     log = McapRunLog(options.log_path, options.log_camera_period_s) if options.log_path else None
     try:
         executor = Executor(backend, perception, TargetSeekingPlanner(config.region), GeometricVerifier(), config,
-                            log, navigation_perception=nav)
+                            log, navigation_perception=nav, obstacles=object_bounds(task))
         return executor.run(skills)
     finally:
         if log is not None:

@@ -1,0 +1,112 @@
+"""Clearance of an empty hand's transit moves from the task objects (bounding cylinders, no physics).
+
+The demonstrated paths between keyframes are a human hand's; the Revo2 is larger (palm 8.6 x 7.8 x 3.4 cm)
+and a joint-space segment sweeps it on an arc. Moving to a waiting pose or to a demonstrated pre-grasp, the
+hand pushed Pour Water's bottle over in simulation. Each object is bounded by a vertical cylinder in its own
+frame (from the task's collision geoms); the open hand by points in its EE frame padded by
+``HAND_POINT_RADIUS_M``; a segment is checked at evenly spaced joint-space samples.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from praxis_cli.geometry import SE3
+from praxis_cli.kinematics import ArmKinematics
+from praxis_cli.tasks import GeomDef, TaskDefinition
+
+HAND_POINT_RADIUS_M = 0.012
+"""Padding of each hand point: about a finger's radius [m]."""
+
+
+def _open_hand_points() -> np.ndarray:
+    """(N, 3) points [m] of the open Revo2 hand in ``{side}_ee`` (x to the fingers, z out of the palm)."""
+    palm = [(x, y, z) for x in (0.005, 0.045, 0.085) for y in (-0.035, 0.0, 0.035) for z in (-0.018, 0.01)]
+    fingers = [(x, y, 0.0) for x in (0.105, 0.125, 0.145) for y in (-0.03, -0.01, 0.01, 0.03)]
+    return np.array(palm + fingers, dtype=float)
+
+
+HAND_POINTS_EE = _open_hand_points()
+
+
+@dataclass(frozen=True)
+class ObjectBounds:
+    """A vertical cylinder bounding an object in its own frame.
+
+    Attributes:
+        radius_m: Largest distance of any collision geom from the object's z axis [m].
+        z_min_m: Lowest point [m].
+        z_max_m: Highest point [m].
+    """
+
+    radius_m: float
+    z_min_m: float
+    z_max_m: float
+
+
+def _geom_corners(g: GeomDef) -> np.ndarray:
+    """(M, 3) extreme points of the geom in the object frame [m]: box corners, or rims of round geoms."""
+    if g.shape == "box":
+        local = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * np.asarray(g.size[:3])
+    else:
+        r = g.size[0]
+        half = r if g.shape == "sphere" else g.size[1] + (r if g.shape == "capsule" else 0.0)
+        a = np.linspace(0.0, 2.0 * np.pi, 12, endpoint=False)
+        rim = np.stack([r * np.cos(a), r * np.sin(a)], axis=1)
+        local = np.concatenate([np.column_stack([rim, np.full(12, z)]) for z in (-half, half)])
+    return local @ g.T_object_geom.rotation.as_matrix().T + g.T_object_geom.translation
+
+
+def object_bounds(task: TaskDefinition) -> dict[str, ObjectBounds]:
+    """Object name -> its bounding cylinder, for every movable task object with collision geoms."""
+    out = {}
+    for obj in task.objects:
+        pts = [_geom_corners(g) for g in obj.geoms if g.collide]
+        for part in obj.parts:  # at the joint's zero
+            R, t = part.T_object_part.rotation.as_matrix(), part.T_object_part.translation
+            pts += [_geom_corners(g) @ R.T + t for g in part.geoms if g.collide]
+        if not pts:
+            continue
+        pts = np.concatenate(pts)
+        out[obj.name] = ObjectBounds(float(np.hypot(pts[:, 0], pts[:, 1]).max()), float(pts[:, 2].min()),
+                                     float(pts[:, 2].max()))
+    return out
+
+
+def _distance(points_object: np.ndarray, b: ObjectBounds) -> np.ndarray:
+    """(N,) distance [m] of points (N, 3) in the object frame outside its cylinder (negative inside)."""
+    radial = np.hypot(points_object[:, 0], points_object[:, 1]) - b.radius_m
+    vertical = np.maximum(b.z_min_m - points_object[:, 2], points_object[:, 2] - b.z_max_m)
+    outside = np.hypot(np.maximum(radial, 0.0), np.maximum(vertical, 0.0))
+    return np.where((radial > 0.0) | (vertical > 0.0), outside, np.maximum(radial, vertical))
+
+
+def hand_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBounds]]) -> tuple[float, str]:
+    """Least distance [m] between the padded open hand at ``T_robot_ee`` and any object, and which object."""
+    points = HAND_POINTS_EE @ T_robot_ee.rotation.as_matrix().T + T_robot_ee.translation
+    best, name = np.inf, ""
+    for obj, (T_robot_object, bounds) in objects.items():
+        inv = T_robot_object.inverse()
+        local = points @ inv.rotation.as_matrix().T + inv.translation
+        d = float(_distance(local, bounds).min()) - HAND_POINT_RADIUS_M
+        if d < best:
+            best, name = d, obj
+    return best, name
+
+
+def segment_clearance(kin: ArmKinematics, side: str, q_from: np.ndarray, q_to: np.ndarray,
+                      objects: Mapping[str, tuple[SE3, ObjectBounds]], samples: int = 10) -> tuple[float, str]:
+    """Least clearance [m] of the open hand along the joint-space segment ``q_from`` -> ``q_to`` (7,) [rad]."""
+    best, name = np.inf, ""
+    for s in np.linspace(0.0, 1.0, samples + 1)[1:]:
+        d, obj = hand_clearance(kin.forward((1.0 - s) * q_from + s * q_to, side), objects)
+        if d < best:
+            best, name = d, obj
+    return best, name
+
+
+__all__ = ["HAND_POINTS_EE", "HAND_POINT_RADIUS_M", "ObjectBounds", "hand_clearance", "object_bounds",
+           "segment_clearance"]

@@ -1,0 +1,37 @@
+"""Transit clearance of an empty hand from the task objects (runtime/clearance.py)."""
+
+import numpy as np
+import pytest
+
+from praxis_cli.geometry import SE3
+from praxis_cli.kinematics import ArmKinematics
+from praxis_cli.runtime.clearance import HAND_POINT_RADIUS_M, hand_clearance, object_bounds, segment_clearance
+from praxis_cli.tasks import get_task
+
+
+def test_bounds_hug_the_objects():
+    b = object_bounds(get_task("pour_water"))
+    assert b["cup"].radius_m == pytest.approx(0.034, abs=0.002) and b["cup"].z_max_m == pytest.approx(0.08)
+    assert b["bottle"].z_max_m == pytest.approx(0.2, abs=0.005)
+    assert set(object_bounds(get_task("pull_drawer"))) == {"cabinet", "block"}
+
+
+@pytest.mark.parametrize("dz", [0.30, 0.20, 0.12])
+def test_clearance_above_a_cup_is_the_height_gap(dz):
+    """A palm-down hand (its lowest points 1 cm below the EE frame origin, on the palm face) dz above the rim."""
+    cup = object_bounds(get_task("hand_over"))["cup"]
+    T_cup = SE3.from_translation((0.4, -0.1, 0.0))
+    T_ee = SE3.from_rpy_xyz((np.pi, 0.0, 0.0), (0.4 - 0.045, -0.1, cup.z_max_m + dz))
+    d, name = hand_clearance(T_ee, {"cup": (T_cup, cup)})
+    assert name == "cup" and d == pytest.approx(dz - 0.010 - HAND_POINT_RADIUS_M, abs=1e-9)
+
+
+def test_a_hand_inside_the_cup_has_negative_clearance_and_segments_take_the_worst_sample():
+    cup = object_bounds(get_task("hand_over"))["cup"]
+    kin = ArmKinematics()
+    q_out = np.array([0.0, -0.25, 0.0, -0.8, 0.0, -0.5, 0.0])
+    T = kin.forward(q_out, "right")
+    inside = {"cup": (SE3.from_translation(T.translation - (0.0, 0.0, 0.04)), cup)}
+    assert hand_clearance(T, inside)[0] < 0.0
+    far = {"cup": (SE3.from_translation(T.translation + (0.0, 0.0, 1.0)), cup)}
+    assert segment_clearance(kin, "right", q_out, q_out, far)[0] > 0.5

@@ -31,6 +31,20 @@ def _open_hand_points() -> np.ndarray:
 
 HAND_POINTS_EE = _open_hand_points()
 
+_THUMB_AUX_UNITS = np.array([0.0, 333.0, 667.0, 1000.0])
+_THUMB_BASE = np.array([[0.028, 0.033, 0.007], [0.028, 0.030, 0.014], [0.028, 0.024, 0.018], [0.028, 0.017, 0.019]])
+_THUMB_TIP = np.array([[0.039, 0.111, 0.010], [0.039, 0.096, 0.055], [0.039, 0.060, 0.087], [0.039, 0.014, 0.096]])
+"""The straight thumb's base and tip in the left ``left_ee`` [m] at ThumbAux 0, 333, 667, 1000 (MJCF FK; the
+right hand's are y-mirrored)."""
+
+
+def thumb_points(side: str, thumb_aux_units: float) -> np.ndarray:
+    """(4, 3) points [m] along the straight Revo2 thumb in ``{side}_ee`` at ThumbAux ``thumb_aux_units``."""
+    base = np.array([np.interp(thumb_aux_units, _THUMB_AUX_UNITS, _THUMB_BASE[:, j]) for j in range(3)])
+    tip = np.array([np.interp(thumb_aux_units, _THUMB_AUX_UNITS, _THUMB_TIP[:, j]) for j in range(3)])
+    points = base + np.linspace(0.0, 1.0, 4)[:, None] * (tip - base)
+    return points * (1.0, 1.0 if side == "left" else -1.0, 1.0)
+
 
 @dataclass(frozen=True)
 class ObjectBounds:
@@ -84,9 +98,13 @@ def _distance(points_object: np.ndarray, b: ObjectBounds) -> np.ndarray:
     return np.where((radial > 0.0) | (vertical > 0.0), outside, np.maximum(radial, vertical))
 
 
-def hand_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBounds]]) -> tuple[float, str]:
-    """Least distance [m] between the padded open hand at ``T_robot_ee`` and any object, and which object."""
-    points = HAND_POINTS_EE @ T_robot_ee.rotation.as_matrix().T + T_robot_ee.translation
+def hand_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBounds]], side: str = "right",
+                   thumb_aux_units: float = 0.0) -> tuple[float, str]:
+    """Least distance [m] between the padded open hand at ``T_robot_ee`` (its thumb at ``thumb_aux_units``)
+    and any object, and which object.
+    """
+    hand = np.concatenate([HAND_POINTS_EE, thumb_points(side, thumb_aux_units)])
+    points = hand @ T_robot_ee.rotation.as_matrix().T + T_robot_ee.translation
     best, name = np.inf, ""
     for obj, (T_robot_object, bounds) in objects.items():
         inv = T_robot_object.inverse()
@@ -98,15 +116,17 @@ def hand_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBound
 
 
 def segment_clearance(kin: ArmKinematics, side: str, q_from: np.ndarray, q_to: np.ndarray,
-                      objects: Mapping[str, tuple[SE3, ObjectBounds]], samples: int = 10) -> tuple[float, str]:
+                      objects: Mapping[str, tuple[SE3, ObjectBounds]], samples: int = 10,
+                      thumb_aux_units: float = 0.0) -> tuple[float, str]:
     """Least clearance [m] of the open hand along the joint-space segment ``q_from`` -> ``q_to`` (7,) [rad]."""
     best, name = np.inf, ""
     for s in np.linspace(0.0, 1.0, samples + 1)[1:]:
-        d, obj = hand_clearance(kin.forward((1.0 - s) * q_from + s * q_to, side), objects)
+        T = kin.forward((1.0 - s) * q_from + s * q_to, side)
+        d, obj = hand_clearance(T, objects, side, thumb_aux_units)
         if d < best:
             best, name = d, obj
     return best, name
 
 
 __all__ = ["HAND_POINTS_EE", "HAND_POINT_RADIUS_M", "ObjectBounds", "hand_clearance", "object_bounds",
-           "segment_clearance"]
+           "segment_clearance", "thumb_points"]

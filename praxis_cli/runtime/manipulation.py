@@ -92,7 +92,7 @@ class SkillRunner:
             if k == 0:
                 self._enter_from_above(targets, {s: ENTRY_LIFT_M for s in schedule.sides}, height_m)
             else:
-                self._clear_transits(schedule, k, attempt, targets, height_m)
+                self._clear_transits(schedule, k, attempt, targets, motors, height_m)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
             paths = self._approach_paths(schedule, k, targets)
             self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m, paths)
@@ -247,7 +247,7 @@ class SkillRunner:
                 targets[side] = np.array(result.q)
 
     def _clear_transits(self, schedule: Schedule, k: int, attempt: _Attempt, targets: dict[Side, np.ndarray],
-                        height_m: float) -> None:
+                        motors: dict[Side, np.ndarray], height_m: float) -> None:
         """Send an empty hand whose segment to knot ``k`` passes an object over it first (``clearance.py``)."""
         objects = self._obstacle_poses()
         lifts = {}
@@ -255,15 +255,18 @@ class SkillRunner:
             if side in attempt.in_hand or in_grasp(schedule, side, k) or not objects:
                 continue
             q0, q1 = self.loop.state.arm[side], targets[side]
-            need = min(TRANSIT_CLEARANCE_M, hand_clearance(self.kin.forward(q1, str(side)), objects)[0] - 1e-3)
-            clearance, name = segment_clearance(self.kin, str(side), q0, q1, objects)
+            aux = float(max(motors[side][1], self.loop.state.hands.get(side, np.zeros(6))[1]))
+            at_target = hand_clearance(self.kin.forward(q1, str(side)), objects, str(side), aux)[0]
+            need = min(TRANSIT_CLEARANCE_M, at_target - 1e-3)
+            clearance, name = segment_clearance(self.kin, str(side), q0, q1, objects, thumb_aux_units=aux)
             if clearance < need:
-                lifts[side] = self._lift_clearing(side, q0, q1, objects, need)
+                lifts[side] = self._lift_clearing(side, q0, q1, objects, need, aux)
                 self.loop.log.event(self.loop.t_s, "manipulation", f"{side} passes over {name}",
                                     {"clearance_m": clearance, "lift_m": lifts[side]})
         self._enter_from_above(targets, {s: v for s, v in lifts.items() if v is not None}, height_m)
 
-    def _lift_clearing(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects, need: float) -> float | None:  # noqa: ANN001
+    def _lift_clearing(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects, need: float,  # noqa: ANN001
+                       aux: float) -> float | None:
         """The lowest of ``TRANSIT_LIFTS_M`` whose two segments via the lifted target keep ``need`` [m]."""
         T = self.kin.forward(q1, str(side))
         for lift in TRANSIT_LIFTS_M:
@@ -271,7 +274,8 @@ class SkillRunner:
             if not result.success:
                 continue
             qv = np.array(result.q)
-            if min(segment_clearance(self.kin, str(side), a, b, objects)[0] for a, b in ((q0, qv), (qv, q1))) >= need:
+            legs = ((q0, qv), (qv, q1))
+            if min(segment_clearance(self.kin, str(side), a, b, objects, thumb_aux_units=aux)[0] for a, b in legs) >= need:
                 return lift
         return None
 

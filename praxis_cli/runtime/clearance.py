@@ -100,8 +100,9 @@ def _distance(points_object: np.ndarray, b: ObjectBounds) -> np.ndarray:
 
 def hand_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBounds]], side: str = "right",
                    thumb_aux_units: float = 0.0) -> tuple[float, str]:
-    """Least distance [m] between the padded open hand at ``T_robot_ee`` (its thumb at ``thumb_aux_units``)
-    and any object, and which object.
+    """Least distance [m] between the padded open hand at ``T_robot_ee`` and any object, and which object.
+
+    The straight thumb is turned to ``thumb_aux_units`` (ThumbAux command) on ``side``.
     """
     hand = np.concatenate([HAND_POINTS_EE, thumb_points(side, thumb_aux_units)])
     points = hand @ T_robot_ee.rotation.as_matrix().T + T_robot_ee.translation

@@ -275,7 +275,8 @@ class SkillRunner:
                 continue
             qv = np.array(result.q)
             legs = ((q0, qv), (qv, q1))
-            if min(segment_clearance(self.kin, str(side), a, b, objects, thumb_aux_units=aux)[0] for a, b in legs) >= need:
+            clear = [segment_clearance(self.kin, str(side), a, b, objects, thumb_aux_units=aux)[0] for a, b in legs]
+            if min(clear) >= need:
                 return lift
         return None
 

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from praxis_cli.geometry import SO3, Side
+from praxis_cli.perception.hands import fit, fit_solver
 from praxis_cli.perception.hands.skeleton import bone_lengths, landmarks_in_frame
-from praxis_cli.perception.hands.track import HandObservation
+from praxis_cli.perception.hands.track import FitOptions, HandObservation
 from praxis_cli.recording import Intrinsics
 
 INTRINSICS = Intrinsics(640, 480, 605.0, 605.0, 320.0, 240.0)
@@ -96,3 +98,20 @@ def rotation_error_deg(R_a: np.ndarray, R_b: np.ndarray) -> np.ndarray:
     """(T,) geodesic angle [deg] between (T, 3, 3) rotations."""
     cos = (np.trace(np.swapaxes(R_a, -1, -2) @ R_b, axis1=-2, axis2=-1) - 1.0) / 2.0
     return np.rad2deg(np.arccos(np.clip(cos, -1.0, 1.0)))
+
+
+def problem_and_state(n: int, side: Side = Side.LEFT, *, occlusion: bool = False):
+    """A fit problem on an ``n``-frame synthetic clip and a perturbed start state (seeded), for solver tests."""
+    clip = make_clip(n, side, seed=2, outlier_rate=0.0)
+    obs = fit.ClipObservations.stack(clip.observations)
+    bones0 = bone_lengths(0.18)
+    problem = fit.build_problem(obs, INTRINSICS, side, FitOptions(detector_offsets=True), bones0, 1 / 30)
+    if not occlusion:  # the gate is held fixed in a linearisation: switch it off to compare derivatives
+        problem = dataclasses.replace(problem, occlusion_margin_m=10.0)
+    R0, t0, a0 = fit.initial_state(obs, side, bones0)
+    rng = np.random.default_rng(0)
+    state = fit_solver.State(
+        R0, t0 + 0.003 * rng.normal(size=t0.shape), np.deg2rad(a0) + 0.05 * rng.normal(size=a0.shape),
+        0.02 * rng.normal(size=20),
+    )  # fmt: skip
+    return problem, state, rng

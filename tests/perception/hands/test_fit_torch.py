@@ -2,18 +2,15 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
 from praxis_cli.geometry import Side
-from praxis_cli.perception.hands import fit, fit_solver
+from praxis_cli.perception.hands import fit_solver
 from praxis_cli.perception.hands.fit import ClipObservations, fit_hand
-from praxis_cli.perception.hands.skeleton import bone_lengths
 from praxis_cli.perception.hands.skeleton_batch import bone_directions as numpy_directions
 from praxis_cli.perception.hands.track import FitOptions
-from tests.perception.hands.clips import INTRINSICS, make_clip, rotation_error_deg
+from tests.perception.hands.clips import INTRINSICS, make_clip, problem_and_state, rotation_error_deg
 
 torch = pytest.importorskip("torch")
 from praxis_cli.perception.hands import block_solve, fit_torch  # noqa: E402
@@ -22,22 +19,6 @@ from praxis_cli.perception.hands import fit_torch_system as system  # noqa: E402
 from praxis_cli.perception.hands.skeleton_torch import bone_directions  # noqa: E402
 
 TORCH = FitOptions(solver="torch")
-
-
-def _problem_and_state(n: int, side: Side = Side.LEFT, *, occlusion: bool = False):
-    clip = make_clip(n, side, seed=2, outlier_rate=0.0)
-    obs = ClipObservations.stack(clip.observations)
-    bones0 = bone_lengths(0.18)
-    problem = fit.build_problem(obs, INTRINSICS, side, FitOptions(detector_offsets=True), bones0, 1 / 30)
-    if not occlusion:  # the gate is held fixed in a linearisation: switch it off to compare derivatives
-        problem = dataclasses.replace(problem, occlusion_margin_m=10.0)
-    R0, t0, a0 = fit.initial_state(obs, side, bones0)
-    rng = np.random.default_rng(0)
-    state = fit_solver.State(
-        R0, t0 + 0.003 * rng.normal(size=t0.shape), np.deg2rad(a0) + 0.05 * rng.normal(size=a0.shape),
-        0.02 * rng.normal(size=20),
-    )  # fmt: skip
-    return problem, state, rng
 
 
 @pytest.mark.parametrize("left", [False, True])
@@ -49,7 +30,7 @@ def test_torch_skeleton_is_the_numpy_skeleton(left: bool) -> None:
 
 @pytest.mark.parametrize("n", [11, 12])
 def test_the_autograd_gradient_matches_finite_differences_of_the_cost(n: int) -> None:
-    problem, state, rng = _problem_and_state(n)
+    problem, state, rng = problem_and_state(n)
     tp, ts = model.TorchProblem.of(problem), model.TorchState.of(state)
     _, gradient, bones_gradient = system.linearise(tp, ts)
     d_frames, d_bones = rng.normal(size=(n, 17)), rng.normal(size=20)
@@ -65,7 +46,7 @@ def test_the_autograd_gradient_matches_finite_differences_of_the_cost(n: int) ->
 
 def test_the_normal_equations_are_the_numpy_solvers() -> None:
     n = 13
-    problem, state, _ = _problem_and_state(n, occlusion=True)
+    problem, state, _ = problem_and_state(n, occlusion=True)
     expected, cost = fit_solver.linearise(problem, state)
     tp, ts = model.TorchProblem.of(problem), model.TorchState.of(state)
     assert model.cost(tp, ts) == pytest.approx(cost, rel=1e-12)
@@ -134,7 +115,7 @@ def test_the_torch_fit_is_deterministic_and_follows_the_numpy_one() -> None:
 
 
 def test_torch_levenberg_marquardt_never_raises_the_cost() -> None:
-    problem, state, _ = _problem_and_state(12, Side.RIGHT, occlusion=True)
+    problem, state, _ = problem_and_state(12, Side.RIGHT, occlusion=True)
     tp = model.TorchProblem.of(problem)
     costs = [model.cost(tp, model.TorchState.of(state))]
     for _ in range(4):

@@ -2,11 +2,17 @@
 
 Usage: python benchmarks/bench_run.py SKILL.json --task hand_over [--trials 3] [--backend sim]
        [--start-distance 3] [--approach straight] [--perception oracle]
+       python benchmarks/bench_run.py scripted --task hand_over ...
+
+``scripted`` runs the task's own scripted demonstration at its default layout as the skill (its wrist
+waypoints as EE keyframes, ``tests/runtime/fakes.task_skill``), which measures the runtime apart from compile.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -17,6 +23,9 @@ from praxis_cli.runtime.result import average_length, format_table
 from praxis_cli.runtime.session import SessionOptions, run_skills, start_pose
 from praxis_cli.schema import load_skill
 from praxis_cli.tasks import get_task, random_layout
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from tests.runtime.fakes import task_skill  # noqa: E402
 
 
 def main() -> None:
@@ -29,7 +38,8 @@ def main() -> None:
     p.add_argument("--approach", default="straight")
     p.add_argument("--perception", default="oracle")
     a = p.parse_args()
-    task, skill = get_task(a.task), load_skill(a.skill)
+    task = get_task(a.task)
+    skill = task_skill(a.task) if a.skill == "scripted" else load_skill(a.skill)
     rng, layout, results = np.random.default_rng(0), None, []
     for trial in range(a.trials):
         layout = random_layout(task, rng, layout)

@@ -222,16 +222,20 @@ class Executor:
         runner = SkillRunner(self.loop, self.verifier, self.config, self.kin, self.obstacles)
         height = self.loop.state.height_m
         t0 = self.loop.t_s
-        outcome = runner.run(schedule, height)
+        outcome = best = runner.run(schedule, height)
         while outcome.failed_knot is not None and not outcome.abort and self.retries < self.config.max_retries:
             self.retries += 1
             self._event("manipulation", f"retry {self.retries}: {outcome.reason}")
             self.loop.perception.reset()
             self.loop.fresh_estimate()
             outcome = runner.run(schedule, height)
+            best = outcome if outcome.completed_knots >= best.completed_knots else best
         self.tactile_engaged = len(runner.tactile_log)
         steps = schedule.steps()
-        failed_step = schedule.knots[outcome.failed_knot].step if outcome.failed_knot is not None else None
+        # Step-wise success is how far the skill got in its best attempt: a retry that fails earlier (the cup
+        # knocked over by the failed attempt) does not undo the steps an earlier attempt accomplished.
+        failed_step = schedule.knots[best.failed_knot].step if best.failed_knot is not None else None
+        outcome = best if outcome.failed_knot is not None else outcome
         rows, reached = [], True
         duration = self.loop.t_s - t0
         for step in [s.name for s in skill.steps]:

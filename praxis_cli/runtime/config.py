@@ -51,7 +51,7 @@ class RunConfig:
     reach_height: bool = True
     straight_approach: bool = True
     wrap_shift_m: float = 0.04
-    wrap_clearance_m: float = 0.01
+    wrap_clearance_m: float = 0.02
     instruction: str = "walk to the table and stop where the objects are within reach"
     calibration: CalibrationConfig = field(default_factory=CalibrationConfig)
     tactile_config: TactileConfig = field(default_factory=TactileConfig)

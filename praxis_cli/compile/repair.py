@@ -1,14 +1,16 @@
 """Compile-time verification and repair of keyframes, on top of ``praxis_cli.verification.check_skill``.
 
 Every keyframe goes through the foundation's checks (IK reach, joint limits, self-collision, hand). A
-keyframe whose arm fails (unreachable, out of limits, colliding) is repaired when a nearby feasible pose
-exists within ``max_position_m`` and ``max_rotation_rad`` of the demonstrated one: the candidates, by
-increasing deviation, are the pose itself with another (collision-free) arm configuration, the pose the IK
-reaches closest to the target, then the target moved by 1 cm steps toward the shoulder, up, outward or
-forward (and the IK's closest pose to each). The first candidate that passes every check replaces the pose
-and the deviation is recorded (``Verification.repaired``,
-``repair_position_m``, ``repair_rotation_rad``, ``reasons``). A keyframe with no such candidate is dropped
-with its reasons. The whole skill is then checked again (the other arm's context changed) until stable.
+keyframe whose arm fails (unreachable, out of limits, colliding) is repaired when a feasible pose exists within
+``max_position_m`` and ``max_rotation_rad`` of the demonstrated one. "The repaired pose" is defined by
+:func:`repair_keyframe`: the first feasible pose of a fixed, ordered search set, whose first member is the
+reachable pose nearest to the demonstrated one under ``|dp|^2 + (max_position_m / max_rotation_rad * angle)^2``
+(a Levenberg-Marquardt minimum from the check's solution, the nominal posture and two seeded starts; it
+settles, so it does not depend on where a failing IK run happened to stop). The deviation is recorded
+(``Verification.repaired``, ``repair_position_m``, ``repair_rotation_rad``, ``reasons``). A keyframe with no
+such pose is dropped with the check's reasons plus the repair's (``repair: ...``); the reach bound drops a
+provably unreachable one without a search. The whole skill is then checked again (the other arm's context
+changed) until stable.
 """
 
 from __future__ import annotations
@@ -42,12 +44,16 @@ class RepairOptions:
         max_rotation_rad: Largest rotation change of a repaired pose [rad].
         step_m: Spacing of the translated candidates [m].
         max_rounds: Check-repair rounds before giving up on convergence.
+        random_starts: Seeded random starts of the nearest-pose search (after the warm and nominal ones).
+        seed: Seed of those starts.
     """
 
     max_position_m: float = 0.05
     max_rotation_rad: float = 0.35
     step_m: float = 0.01
     max_rounds: int = 3
+    random_starts: int = 2
+    seed: int = 0
 
 
 @dataclass(frozen=True)
@@ -119,41 +125,72 @@ def _context(skill: SkillV1, report: SkillReport, side: str, t_s: float, kin: Ar
     return q
 
 
-def _feasible(T: SE3, side: str, base_q: np.ndarray, q_warm: np.ndarray | None, kin: ArmKinematics,
-              checker: SelfCollisionChecker) -> tuple[bool, np.ndarray]:
-    """Whether ``T`` has a reached, in-limits, collision-free arm solution; and the arm joints found."""
-    result, free = solve_ik_collision_free(kin, checker, T, side, q_warm, base_q, _REPAIR_IK, attempts=8, candidates=1)
-    return result.success and free and kin.within_limits(result.q, side), np.asarray(result.q)
+def _starts(kin: ArmKinematics, side: str, q_warm: np.ndarray | None, options: RepairOptions) -> list[np.ndarray]:
+    """Starts (n,) [rad] of the nearest-pose search: the warm solution, the nominal posture, seeded draws."""
+    lo, hi = kin.limits(side)
+    rng = np.random.default_rng(options.seed)
+    draws = [rng.uniform(lo, hi) for _ in range(options.random_starts)]
+    return ([] if q_warm is None else [np.asarray(q_warm, dtype=float)]) + [kin.nominal(side), *draws]
+
+
+def _beyond_reach(target: SE3, side: str, kin: ArmKinematics, options: RepairOptions) -> str | None:
+    """Why no pose within tolerance can be reached, when the reach bound proves it; else None.
+
+    A pose within ``max_position_m`` / ``max_rotation_rad`` moves the wrist point by at most
+    ``max_position_m + 2 sin(max_rotation_rad / 2) * wrist offset``.
+    """
+    slack = options.max_position_m + 2 * np.sin(options.max_rotation_rad / 2) * kin.wrist_offset_m(side)
+    margin = kin.reach_margin(target, side)
+    if margin >= -slack:
+        return None
+    return (f"repair: the wrist is {-margin * 1e3:.0f} mm beyond the arm's reach "
+            f"(a repair moves it <= {slack * 1e3:.0f} mm)")
+
+
+def _collision_free(T: SE3, q: np.ndarray, side: str, base_q: np.ndarray, kin: ArmKinematics,
+                    checker: SelfCollisionChecker) -> np.ndarray | None:
+    """Arm joints (n,) [rad] reaching ``T`` (warm from ``q``) within limits and free of self-collision, or None."""
+    result, free = solve_ik_collision_free(kin, checker, T, side, q, base_q, _REPAIR_IK, attempts=8, candidates=1)
+    ok = result.success and free and kin.within_limits(result.q, side)
+    return np.asarray(result.q) if ok else None
 
 
 def repair_keyframe(
     kf: Keyframe, side: str, base_q: np.ndarray, kin: ArmKinematics, checker: SelfCollisionChecker,
     options: RepairOptions, q_warm: np.ndarray | None = None,
-) -> tuple[SE3, float, float, np.ndarray] | None:
-    """The nearest feasible pose to a failing keyframe's, its deviation [m, rad] and arm joints, or None.
+) -> tuple[tuple[SE3, float, float, np.ndarray] | None, str]:
+    """A feasible pose near a failing keyframe's: ((pose, deviation [m], [rad], arm joints (n,) [rad]), note).
 
-    Candidates, nearest first: the pose itself (another IK branch may be collision-free), the pose the IK
-    gets closest to, then the pose moved by :func:`moved_targets` (each with its IK-closest pose). IK is
-    warm-started from ``q_warm`` (the arm's last checked solution) and searches collision-free branches.
+    The search set, in order: the reachable pose nearest to the demonstrated one (distance
+    ``|dp|^2 + (max_position_m / max_rotation_rad * angle)^2``, :meth:`ArmKinematics.nearest_reachable` from
+    :func:`_starts`), then the nearest reachable poses to the demonstrated pose moved by
+    :func:`moved_targets` (warm from the first). The first one within tolerance that has a collision-free,
+    in-limits arm configuration wins. Nothing is searched when the reach bound rules every pose within
+    tolerance out, nor past the first when that (nearest) one is beyond tolerance. ``None`` and the reason
+    when nothing qualifies.
     """
     target = kf.T_robot_ee.to_se3()
+    beyond = _beyond_reach(target, side, kin, options)
+    if beyond is not None:
+        return None, beyond
     base = np.array(base_q, dtype=float)
     set_hand(base, side, np.asarray(kf.hand_angles_deg))
     other = "right" if side == "left" else "left"
     other_ee = kin.forward(base[[FULL_JOINT_NAMES.index(n) for n in kin.joint_names(other)]], other).translation
-    away = np.asarray(target.translation) - other_ee
-    for T in [target, *moved_targets(target, side, options, away)]:
-        ok, q = _feasible(T, side, base, q_warm, kin, checker)
-        if not ok:
-            closest = kin.forward(q, side)
-            if not _within(target, closest, options):
-                continue
-            T = closest
-            ok, q = _feasible(T, side, base, q, kin, checker)
-        if ok:
-            pos, rot = target.distance_to(T)
-            return T, pos, rot, q
-    return None
+    metric = options.max_position_m / options.max_rotation_rad
+    first = kin.nearest_reachable(target, side, _starts(kin, side, q_warm, options), metric, _REPAIR_IK)
+    if not _within(target, first.T_robot_ee, options):
+        return None, (f"repair: the nearest reachable pose found is {first.position_m * 1e3:.0f} mm / "
+                      f"{np.degrees(first.rotation_rad):.0f} deg away, beyond the tolerance")
+    moved = moved_targets(target, side, options, np.asarray(target.translation) - other_ee)
+    for k in range(len(moved) + 1):
+        near = first if k == 0 else kin.nearest_reachable(moved[k - 1], side, [first.q], metric, _REPAIR_IK)
+        q = _collision_free(near.T_robot_ee, near.q, side, base, kin, checker) if _within(
+            target, near.T_robot_ee, options) else None
+        if q is not None:
+            pos, rot = target.distance_to(near.T_robot_ee)
+            return (near.T_robot_ee, pos, rot, q), ""
+    return None, f"repair: no collision-free pose within tolerance among {len(moved) + 1} candidates"
 
 
 def _arm_failed(result: KeyframeResult) -> bool:
@@ -184,9 +221,9 @@ def _repair_round(skill: SkillV1, report: SkillReport, kin, checker, options) ->
                 arms[side].append(kf)
                 continue
             base = _context(skill, report, side, kf.t_s, kin)
-            fix = repair_keyframe(kf, side, base, kin, checker, options, np.asarray(r.q_arm))
+            fix, why = repair_keyframe(kf, side, base, kin, checker, options, np.asarray(r.q_arm))
             if fix is None:
-                dropped.append(Dropped(side, kf.t_s, kf.frame_index, kf.step, r.reasons, kf))
+                dropped.append(Dropped(side, kf.t_s, kf.frame_index, kf.step, (*r.reasons, why), kf))
             else:
                 arms[side].append(_moved(kf, *fix, kin.joint_names(side), r.reasons))
                 repaired += 1

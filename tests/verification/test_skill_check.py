@@ -67,7 +67,7 @@ def test_target_five_centimetres_out_of_reach_is_rejected(skill, kin, checker) -
     (failure,) = [f for f in report.failures if "IK did not reach" in f]
     assert failure.startswith("left arm keyframe 3 ")
     error_mm = float(failure.split("position error ")[1].split(" mm")[0])
-    assert 45.0 < error_mm < 80.0
+    assert 45.0 < error_mm < 100.0  # beyond the reach bound: the first attempt's best iterate, no restarts
     assert not report.keyframes[3].reached
 
 

@@ -8,6 +8,8 @@ two rails; it leaves the rack toward the robot.
 
 from __future__ import annotations
 
+import numpy as np
+
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.tasks.base import GeomDef, JointDef, Layout, ObjectDef, PartDef, StepDef, TaskDefinition
 from praxis_cli.tasks.choreography import Choreography, lifted, reach_and_grasp, retreat
@@ -22,6 +24,11 @@ RAIL_TOP_M = 0.175
 HOOK_BOTTOM_M = 0.155
 PIPETTE_IN_RACK = (-0.01, 0.0, RAIL_TOP_M - HOOK_BOTTOM_M + 0.0005)
 BUTTON_TRAVEL_M = 0.008
+# The grip's palm sits at the pipette's front right, turned this much [deg] about the pipette's axis from the
+# right side, and rolled only 20 deg palm down: the head camera sees the fist from its thumb side. Gripped
+# from the right and rolled 45 deg, the fist was hidden behind the pipette in most frames and MediaPipe saw
+# it with the right side in 4 of 11 visible frames (320x240, 5 fps).
+GRIP_YAW_DEG = -45.0
 _BODY = (0.92, 0.92, 0.9, 1.0)
 _BLUE = (0.2, 0.4, 0.85, 1.0)
 _RACK = (0.35, 0.35, 0.4, 1.0)
@@ -44,7 +51,8 @@ def _pipette() -> ObjectDef:
         box((0.004, 0.006, 0.006), (0.011, 0.012, 0.206), _RACK),
     )
     m = marker(3, 0.02, facing_robot((-0.0155, 0.0, 0.1805), tilt_deg=0.0))
-    grasps = {"grip": side_grasp(Side.RIGHT, 0.015, 0.15, roll_deg=45.0)}
+    turn = SE3.from_rpy_xyz((0.0, 0.0, np.deg2rad(GRIP_YAW_DEG)), (0.0, 0.0, 0.0))
+    grasps = {"grip": turn @ side_grasp(Side.RIGHT, 0.015, 0.15, roll_deg=20.0)}
     return ObjectDef(
         "pipette", "pipette", geoms, 0.1, 0.8, (m,), parts=(_button(),), grasps=grasps, rests_on="rack"
     )

@@ -24,9 +24,13 @@ WALL = 0.01
 OPEN_M = 0.12
 HANDLE_Y_M = 0.075
 HANDLE_Z_M = 0.065
+# The left hand's hook of the handle is turned this much [deg] about the vertical through the handle's centre
+# (fingers toward -y, across the bar): the head camera then sees the hand from its thumb side, not the back
+# of a hand whose fingers point away and curl out of sight (MediaPipe found it in 3 of 23 such frames).
+HANDLE_YAW_DEG = -65.0
 _FRONT_X = -CABINET[0] / 2.0 - 0.001
-_WOOD = (0.85, 0.78, 0.62, 1.0)
-_FRONT = (0.55, 0.35, 0.25, 1.0)
+_PAINT = (0.93, 0.93, 0.91, 1.0)
+_FRONT = (0.32, 0.42, 0.55, 1.0)
 _METAL = (0.7, 0.7, 0.72, 1.0)
 
 
@@ -34,11 +38,11 @@ def _cabinet_shell() -> tuple:
     """Floor, top, two sides and back of a cabinet open toward the robot (-x)."""
     hx, hy, hz, w = CABINET[0] / 2.0, CABINET[1] / 2.0, CABINET[2] / 2.0, WALL / 2.0
     return (
-        box((hx, hy, w), (0.0, 0.0, w), _WOOD),
-        box((hx, hy, w), (0.0, 0.0, CABINET[2] - w), _WOOD),
-        box((hx, w, hz - WALL), (0.0, hy - w, hz), _WOOD),
-        box((hx, w, hz - WALL), (0.0, -hy + w, hz), _WOOD),
-        box((w, hy - WALL, hz - WALL), (hx - w, 0.0, hz), _WOOD),
+        box((hx, hy, w), (0.0, 0.0, w), _PAINT),
+        box((hx, hy, w), (0.0, 0.0, CABINET[2] - w), _PAINT),
+        box((hx, w, hz - WALL), (0.0, hy - w, hz), _PAINT),
+        box((hx, w, hz - WALL), (0.0, -hy + w, hz), _PAINT),
+        box((w, hy - WALL, hz - WALL), (hx - w, 0.0, hz), _PAINT),
     )
 
 
@@ -47,10 +51,10 @@ def _drawer() -> PartDef:
     depth, half_y, side_h = 0.21, 0.133, 0.09
     geoms = [
         box((0.006, CABINET[1] / 2.0 - 0.004, 0.07), (-0.006, 0.0, 0.072), _FRONT),
-        box((depth / 2.0, half_y, 0.003), (depth / 2.0, 0.0, 0.005), _WOOD),
-        box((depth / 2.0, 0.003, side_h / 2.0), (depth / 2.0, half_y - 0.003, side_h / 2.0 + 0.002), _WOOD),
-        box((depth / 2.0, 0.003, side_h / 2.0), (depth / 2.0, -half_y + 0.003, side_h / 2.0 + 0.002), _WOOD),
-        box((0.003, half_y, side_h / 2.0), (depth - 0.003, 0.0, side_h / 2.0 + 0.002), _WOOD),
+        box((depth / 2.0, half_y, 0.003), (depth / 2.0, 0.0, 0.005), _PAINT),
+        box((depth / 2.0, 0.003, side_h / 2.0), (depth / 2.0, half_y - 0.003, side_h / 2.0 + 0.002), _PAINT),
+        box((depth / 2.0, 0.003, side_h / 2.0), (depth / 2.0, -half_y + 0.003, side_h / 2.0 + 0.002), _PAINT),
+        box((0.003, half_y, side_h / 2.0), (depth - 0.003, 0.0, side_h / 2.0 + 0.002), _PAINT),
     ]
     for y in (HANDLE_Y_M, -HANDLE_Y_M):
         geoms.append(cylinder(0.006, 0.03, (-0.035, y, HANDLE_Z_M), _METAL, (np.pi / 2.0, 0.0, 0.0)))
@@ -61,10 +65,14 @@ def _drawer() -> PartDef:
 
 
 def _cabinet() -> ObjectDef:
-    """The drawer cabinet (fixed, 24 x 30 x 16 cm) with a marker on its top."""
+    """The drawer cabinet (fixed, 24 x 30 x 16 cm, white with a blue drawer front) with a marker on its top.
+
+    The colours keep the hand apart from the cabinet: a beige top and brown front were close to skin.
+    """
     m = marker(2, 0.05, facing_up((-0.02, 0.0, CABINET[2] + 0.001)))
     handle = pose((_FRONT_X - 0.035, HANDLE_Y_M, WALL + 0.002 + HANDLE_Z_M))
-    grasps = {"left_handle": SE3.from_translation(handle.translation) @ bar_grasp((0.0, 0.0, 0.0))}
+    turn = SE3.from_rpy_xyz((0.0, 0.0, np.deg2rad(HANDLE_YAW_DEG)), (0.0, 0.0, 0.0))
+    grasps = {"left_handle": SE3.from_translation(handle.translation) @ turn @ bar_grasp((0.0, 0.0, 0.0))}
     return ObjectDef(
         "cabinet",
         "drawer cabinet with two handles",

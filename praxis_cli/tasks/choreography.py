@@ -147,7 +147,7 @@ def hand_off(ch: Choreography, side: Side, obj: str) -> None:
     ch.events.append(DemoEvent(t, "release", side, obj))
 
 
-def back_off(T_robot_wrist: SE3, distance_m: float = 0.07, lift_m: float = 0.04) -> SE3:
+def back_off(T_robot_wrist: SE3, distance_m: float = 0.10, lift_m: float = 0.06) -> SE3:
     """The pre-grasp pose: ``distance_m`` [m] back along the palm normal and ``lift_m`` [m] up."""
     normal = T_robot_wrist.rotation.as_matrix()[:, 2]
     offset = -distance_m * normal + (0.0, 0.0, lift_m)

@@ -35,6 +35,10 @@ def paper_cup(marker_id: int, name: str = "cup") -> ObjectDef:
 
 
 def rest_pose(side: Side) -> SE3:
-    """Where an idle hand waits: palm down, 9 cm above the table's near edge, in front of its shoulder."""
+    """Where an idle hand waits: palm down, 9 cm above the table's near edge, in front of its shoulder.
+
+    The fingers turn slightly outward (turned inward, a robot hand 8 cm wide waiting there touched Pour Water's
+    bottle).
+    """
     s = 1.0 if side is Side.LEFT else -1.0
-    return wrist((0.24, s * 0.26, TABLE_TOP_Z + 0.09), (1.0, -0.3 * s, -0.2), (0.0, 0.0, -1.0))
+    return wrist((0.24, s * 0.26, TABLE_TOP_Z + 0.09), (1.0, 0.15 * s, -0.2), (0.0, 0.0, -1.0))

@@ -73,13 +73,20 @@ def marker_specs(task: Any) -> list[MarkerSpec]:
             for obj in task.objects for m in obj.markers]
 
 
+def working_sides(task: Any) -> tuple[Side, ...]:
+    """The sides the task template's steps use (``L``, ``R``, ``both``), in Side order."""
+    used = {a for step in task.steps for a in (("L", "R") if step.arm == "both" else (step.arm,))}
+    return tuple(s for s, a in ((Side.LEFT, "L"), (Side.RIGHT, "R")) if a in used)
+
+
 def _hand_options(options: CompileOptions) -> Any:
     from praxis_cli.perception import hands
+    from praxis_cli.tasks import get_task
 
     fields = {f.name for f in dataclasses.fields(hands.HandOptions)}
     wanted = {"model_path": options.hand_model, "hand_model": options.hand_model,
               "track_topic": options.hand_track_topic, "hand_track_topic": options.hand_track_topic,
-              "seed": options.seed}
+              "seed": options.seed, "working_sides": working_sides(get_task(options.task))}
     return hands.HandOptions(**{k: v for k, v in wanted.items() if k in fields and v is not None})
 
 

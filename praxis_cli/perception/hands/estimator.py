@@ -118,7 +118,8 @@ def tracks_from_observations(
     frames = in_image(frames, intrinsics.width, intrinsics.height, options.edge_margin_px)
     stationary = None if options.stationary_s is None else max(round(options.stationary_s / dt_s), 2)
     sides = assign_sides(
-        frames, max_gap, min_stationary_frames=stationary, max_stationary_motion_px=options.stationary_motion_px
+        frames, max_gap, min_stationary_frames=stationary, max_stationary_motion_px=options.stationary_motion_px,
+        working_sides=options.working_sides,
     )
     tracks: dict[Side, HandTrack] = {}
     for side, observations in sides.items():

@@ -34,6 +34,10 @@ CHIRALITY_SCALE = 0.08  # chirality at which the geometric vote saturates (relax
 DUPLICATE_PX = 0.25  # two detections closer than this share of the hand size are one hand
 VELOCITY_FRAMES = 4  # observations a tracklet's image velocity is measured over
 WRIST = 0
+MAX_TRIMMED_OVERLAP = 0.1
+"""A tracklet whose preferred side is taken in at most this share of its frames keeps the side without them:
+one hand's track split where it jumped, with a few duplicate frames at the seam (manipulate_pipette's right
+hand: 57 and 47 frames overlapping in 4, all voting right), is not two hands."""
 
 
 @dataclass(eq=False)  # compared by identity
@@ -173,6 +177,7 @@ def assign_sides(
     *,
     min_stationary_frames: int | None = None,
     max_stationary_motion_px: float = 10.0,
+    working_sides: Sequence[Side] | None = None,
 ) -> dict[Side, list[HandObservation | None]]:
     """Per side, its observation in each frame (None where not seen).
 
@@ -182,17 +187,27 @@ def assign_sides(
         min_stationary_frames: Tracklets this long or longer that never move by ``max_stationary_motion_px``
             [px] are dropped; None keeps every tracklet.
         max_stationary_motion_px: See ``min_stationary_frames`` [px].
+        working_sides: The sides the task uses. With a single one, a tracklet that no other overlaps in time
+            (a hand seen alone) takes it; where two hands are seen together the votes decide. In a one-armed
+            task the votes split the working hand into two sides where its view makes the geometry ambiguous
+            (manipulate_pipette's turned grip: both tracks spread across 25 cm of robot y).
     """
     chosen: list[tuple[_Tracklet, Side]] = []
     linked = tracklets(frames, max_gap_frames)
     if min_stationary_frames is not None:
         linked = [t for t in linked if not is_stationary(t, min_stationary_frames, max_stationary_motion_px)]
     voted = [(t, t.vote()) for t in (_Tracklet(o) for o in linked)]
+    only = working_sides[0] if working_sides is not None and len(set(working_sides)) == 1 else None
     for tracklet, vote in sorted(voted, key=lambda item: -abs(item[1])):
-        preferred = Side.RIGHT if vote >= 0.0 else Side.LEFT
+        alone = not any(t is not tracklet and t.frames() & tracklet.frames() for t, _ in voted)
+        preferred = only if only is not None and alone else (Side.RIGHT if vote >= 0.0 else Side.LEFT)
         for side in (preferred, Side.LEFT if preferred is Side.RIGHT else Side.RIGHT):
             taken = set().union(*(t.frames() for t, s in chosen if s is side))
-            if not taken & tracklet.frames():
+            shared = taken & tracklet.frames()
+            if side is preferred and 0 < len(shared) <= MAX_TRIMMED_OVERLAP * len(tracklet.observations):
+                tracklet = _Tracklet([o for o in tracklet.observations if o.frame not in shared])
+                shared = set()
+            if not shared:
                 chosen.append((tracklet, side))
                 break
     out: dict[Side, list[HandObservation | None]] = {s: [None] * len(frames) for s in Side}

@@ -146,6 +146,8 @@ class HandOptions:
         stationary_motion_px: See ``stationary_s`` [px].
         fit: Fit settings.
         seed: Seed for estimators with random sources (the MediaPipe + fit pipeline has none).
+        working_sides: The sides the task's steps use (compile fills it from the task template); with one
+            side only, a hand seen alone is that one (``sides.assign_sides``). None: both may work.
     """
 
     model_path: Path | None = None
@@ -158,6 +160,7 @@ class HandOptions:
     stationary_motion_px: float = 10.0
     fit: FitOptions = field(default_factory=FitOptions)
     seed: int = 0
+    working_sides: tuple[Side, ...] | None = None
 
 
 class HandEstimator(Protocol):

@@ -26,12 +26,31 @@ class MarkerDetection:
     corners_px: np.ndarray
 
 
+SOFT_IMAGE_PARAMETERS: dict[str, float] = {
+    "adaptiveThreshWinSizeMin": 3,
+    "adaptiveThreshWinSizeMax": 33,
+    "adaptiveThreshWinSizeStep": 2,
+    "adaptiveThreshConstant": 3,
+    "perspectiveRemovePixelPerCell": 10,
+    "perspectiveRemoveIgnoredMarginPerCell": 0.3,
+    "maxErroneousBitsInBorderRate": 0.6,
+    "errorCorrectionRate": 1.0,
+    "polygonalApproxAccuracyRate": 0.06,
+}
+"""Detector settings for soft images: small markers (2-2.5 cm at 0.5 m, 20-30 px) through a lens PSF of
+sigma 2 px at 640x480 (the synthetic demos' default blur). With OpenCV's defaults the cup's marker was found
+in 0 of 12 sampled Pour Water frames, with these in 12 of 12. They also admit more false ids: ids outside the
+task's markers are ignored and a found marker's pose must agree with the depth image (``tracker.py``)."""
+
+
 def make_detector(dictionary: str):  # noqa: ANN201 - cv2 type
     """A cv2.aruco.ArucoDetector for a predefined dictionary name (e.g. ``DICT_4X4_50``), subpixel corners."""
     import cv2
 
     params = cv2.aruco.DetectorParameters()
     params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+    for name, value in SOFT_IMAGE_PARAMETERS.items():
+        setattr(params, name, value)
     d = cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, dictionary))
     return cv2.aruco.ArucoDetector(d, params)
 

@@ -129,3 +129,30 @@ def test_two_hands_that_vanish_together_and_cross_unseen_keep_their_tracklets() 
         assert all(
             np.array_equal(o.points_camera, clip.observations[o.frame].points_camera, equal_nan=True) for o in seen
         )
+
+
+def test_in_a_one_armed_task_a_hand_seen_alone_is_the_working_hand() -> None:
+    """The right hand's tracklets, each with left-looking labels and geometry (gaps split it), all go right
+    when the task uses the right arm only; a second hand seen at the same time takes the other side."""
+    right, left = _two_hands(60, seed=21, view_rpy=FACE_ON_RPY, missing_rate=0.0, gap=(20, 30))
+    alone = [[dataclasses.replace(o, label=Side.LEFT)] if o is not None else [] for o in left.observations]
+    assert all(o is None for o in assign_sides(alone, max_gap_frames=3)[Side.RIGHT])  # the votes alone: left
+    assigned = assign_sides(alone, max_gap_frames=3, working_sides=(Side.RIGHT,))
+    assert all(o is None for o in assigned[Side.LEFT])
+    assert sum(o is not None for o in assigned[Side.RIGHT]) == 50
+    both = _frames(right, left, lambda i, label: label)
+    _check(assign_sides(both, max_gap_frames=3, working_sides=(Side.RIGHT,)), right, left)
+
+
+def test_one_hand_split_with_a_few_duplicate_frames_at_the_seam_keeps_its_side() -> None:
+    """Two tracklets of the right hand overlapping in 3 frames (a duplicate detection where the track jumped)
+    stay right, the later one without the shared frames."""
+    right = make_clip(60, Side.RIGHT, seed=23, outlier_rate=0.0, missing_rate=0.0)
+    obs = right.observations
+    moved = [dataclasses.replace(o, landmarks_px=o.landmarks_px + 200.0) for o in obs[27:60]]  # jumps at 27
+    frames = [[o] for o in obs[:30]] + [[] for _ in range(30, 60)]
+    for o in moved:
+        frames[o.frame].append(o)
+    assigned = assign_sides(frames, max_gap_frames=2)
+    assert all(o is None for o in assigned[Side.LEFT])
+    assert sum(o is not None for o in assigned[Side.RIGHT]) == 60  # every frame once: the seam frames trimmed

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from praxis_cli.compile.hand_steps import restore_skill_hand_steps
+from praxis_cli.compile.path_repair import drop_colliding_paths, limit_motor_steps
 from praxis_cli.geometry import SE3
 from praxis_cli.kinematics.collision import SelfCollisionChecker
 from praxis_cli.kinematics.ik import ArmKinematics, IKOptions
@@ -282,6 +283,18 @@ def _restore_hand_steps(skill: SkillV1, report: SkillReport, dropped: list[Dropp
     return restored, report, sorted(out.values(), key=lambda d: (d.side, d.t_s))
 
 
+def _between_keyframes(skill: SkillV1, report: SkillReport, dropped: list[Dropped], check: CheckOptions,
+                       kin, checker) -> tuple[SkillV1, SkillReport, list[Dropped]]:  # noqa: ANN001
+    """Colliding paths' end keyframes dropped, then motor steps limited, twice (``path_repair.py``)."""
+    for _ in range(2):
+        skill, report, more = drop_colliding_paths(skill, report, check, kin, checker)
+        dropped = dropped + [Dropped(side, kf.t_s, kf.frame_index, kf.step, (why,), kf) for side, kf, why in more]
+        limited = limit_motor_steps(skill, check.max_motor_step)
+        if limited != skill:
+            skill, report = limited, check_skill(limited, options=check, kin=kin, checker=checker)
+    return skill, report, sorted(dropped, key=lambda d: (d.side, d.t_s))
+
+
 def verify_and_repair(skill: SkillV1, options: RepairOptions = RepairOptions(),
                       check: CheckOptions | None = None, kin: ArmKinematics | None = None,
                       checker: SelfCollisionChecker | None = None) -> VerifiedSkill:
@@ -308,6 +321,7 @@ def verify_and_repair(skill: SkillV1, options: RepairOptions = RepairOptions(),
         dropped += more
         report = check_skill(skill, options=check, kin=kin, checker=checker)
     skill, report, dropped = _restore_hand_steps(skill, report, dropped, check, kin, checker)
+    skill, report, dropped = _between_keyframes(skill, report, dropped, check, kin, checker)
     arms = {side: [_record(kf, r) for kf, r in zip(getattr(skill.arms, side),
                                                    [r for r in report.keyframes if r.side == side], strict=True)]
             for side in ("left", "right")}

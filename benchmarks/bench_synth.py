@@ -25,6 +25,7 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=None, help="truncate each demo [s]")
     parser.add_argument("--skin-tone", default="medium")
     parser.add_argument("--tasks", nargs="*", default=list(TASK_NAMES))
+    parser.add_argument("--lens-blur", type=float, default=None, help="PSF sigma [px] per 320 px width")
     args = parser.parse_args()
     total_frames, total_render = 0, 0.0
     print(f"{args.width}x{args.height}, {args.fps} fps, skin {args.skin_tone}")
@@ -32,8 +33,9 @@ def main() -> None:
           f"{'in image':>8s} {'side ok':>7s} {'err px':>6s}")
     with tempfile.TemporaryDirectory() as tmp:
         for task in args.tasks:
+            blur = {} if args.lens_blur is None else {"lens_blur": args.lens_blur}
             options = SynthOptions(width=args.width, height=args.height, fps=args.fps,
-                                   max_duration_s=args.duration, skin_tone=args.skin_tone)
+                                   max_duration_s=args.duration, skin_tone=args.skin_tone, **blur)
             summary = synthesize(task, Path(tmp) / f"{task}.mcap", options)
             t0 = time.perf_counter()
             rates = measure_detection(summary.path)

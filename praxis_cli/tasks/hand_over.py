@@ -21,8 +21,16 @@ from praxis_cli.tasks.demo import DemoScript
 from praxis_cli.tasks.fixtures import T_ROBOT_TABLE, TABLE_TOP_Z, on_table, table
 from praxis_cli.tasks.presets import PINCH, POWER
 from praxis_cli.tasks.shapes import facing_up, marker, open_box
+from praxis_cli.tasks.thumb_side import relaxed_retreat, yawed
 
 TRAY_SIZE = (0.26, 0.20, 0.03)
+# The left hand's rim grasp turned so its fingers point to the right (-y): the head camera sees its thumb
+# side (seen from the back with the fingers away from it, it was labelled a right palm in 32 of 51 frames).
+LEFT_TOP_YAW_DEG = -70.0
+# The left hand's approach pose above the meeting point: turned, its fingertips pass over the right hand's
+# fingers by 0.6 cm at 7 cm up and 1.1 cm at 10 cm; 8 cm, since at 10 cm the turned wrist lay 6 mm out of the
+# G1 arm's reach.
+APPROACH_LIFT_M = 0.08
 
 
 def _tray() -> ObjectDef:
@@ -48,8 +56,13 @@ def definition() -> TaskDefinition:
 
 
 def demo_script(task: TaskDefinition, layout: Layout, *, speed: float = 1.0) -> DemoScript:
-    """Right picks the cup from the side and lifts it; left takes it from above and puts it on the tray."""
+    """Right picks the cup from the side and lifts it; left takes it from above and puts it on the tray.
+
+    The left grips the rim turned toward the right hand and lets go with loosely curled fingers: seen from
+    above by its back, a flat left hand pointing away from the camera reads as a right palm.
+    """
     cup = task.object("cup")
+    g_top = yawed(cup.grasp("top"), LEFT_TOP_YAW_DEG)
     ch = Choreography(task.name, speed)
     for side in (Side.LEFT, Side.RIGHT):
         ch.start(side, rest_pose(side))
@@ -67,12 +80,12 @@ def demo_script(task: TaskDefinition, layout: Layout, *, speed: float = 1.0) -> 
     ch.begin("close to left hand")
     ch.move(Side.RIGHT, T_meet @ cup.grasp("side_right"), CARRY_S)
     ch.move(
-        Side.LEFT, lifted(T_meet @ cup.grasp("top"), 0.07), CARRY_S, (30.0, 10.0, 10.0, *[15.0, 17.3] * 4)
+        Side.LEFT, lifted(T_meet @ g_top, APPROACH_LIFT_M), CARRY_S, (30.0, 10.0, 10.0, *[15.0, 17.3] * 4)
     )
     ch.end("close to left hand")
 
     ch.begin("hand over")
-    ch.move(Side.LEFT, T_meet @ cup.grasp("top"), 0.8)
+    ch.move(Side.LEFT, T_meet @ g_top, 0.8)
     ch.sync()
     ch.grasp(Side.LEFT, "cup", PINCH)
     hand_off(ch, Side.RIGHT, "cup")
@@ -81,11 +94,13 @@ def demo_script(task: TaskDefinition, layout: Layout, *, speed: float = 1.0) -> 
 
     T_on_tray = layout["tray"] @ SE3.from_translation((0.02, 0.0, 0.004))
     ch.begin("move to tray")
+    # Over the tray the hand turns back (the cup turns with it, LEFT_TOP_YAW_DEG about its axis): turned, the
+    # placement lay 9-13 cm out of the G1 left arm's reach.
     ch.move(Side.LEFT, lifted(T_on_tray @ cup.grasp("top"), 0.05), CARRY_S)
     ch.end("move to tray")
 
     ch.begin("place cup")
     ch.move(Side.LEFT, T_on_tray @ cup.grasp("top"), 0.9)
-    retreat(ch, Side.LEFT, "cup", rest_pose(Side.LEFT))
+    relaxed_retreat(ch, Side.LEFT, "cup", rest_pose(Side.LEFT))
     ch.end("place cup")
     return ch.build()

@@ -21,6 +21,12 @@ LID_THICKNESS_M = 0.008
 SKIRT_M = 0.015
 _CARD = (0.85, 0.25, 0.3, 1.0)
 _RIBBON = (0.95, 0.85, 0.2, 1.0)
+# The left hand's toy grasp: fingers turned toward the right (-y) so the head camera sees its thumb side
+# (at -30 deg the back of the hand above the box was read as a right palm).
+TOY_YAW_DEG = -50.0
+# The right hand's ribbon pinch: fingers turned toward the table's middle (+y), its thumb side to the camera
+# (at 35 deg only 27 right-hand frames were fully visible at 320x240, 67 at 55 deg).
+RIBBON_YAW_DEG = 55.0
 
 
 def _box() -> ObjectDef:
@@ -45,8 +51,7 @@ def _lid_geoms() -> tuple[GeomDef, ...]:
 def _lid() -> ObjectDef:
     """The lid (50 g), resting on the box, pinched by its ribbon."""
     m = marker(3, 0.03, facing_up((-0.05, 0.0, LID_THICKNESS_M + 0.001)))
-    # Fingers turned 35 deg toward the middle of the table: the head camera sees them from the side.
-    grasps = {"ribbon": top_grasp(LID_THICKNESS_M + 0.016, pitch_deg=15.0, yaw_deg=35.0, drop_m=0.008)}
+    grasps = {"ribbon": top_grasp(LID_THICKNESS_M + 0.016, pitch_deg=15.0, yaw_deg=RIBBON_YAW_DEG, drop_m=0.008)}
     return ObjectDef(
         "lid", "box lid with ribbon", _lid_geoms(), 0.05, 0.6, (m,), grasps=grasps, rests_on="box"
     )
@@ -60,7 +65,7 @@ def _toy() -> ObjectDef:
     )
     # The tag stands 8 mm proud of the body: tilted 20 deg, a flush tag would sink its top edge into it.
     m = marker(4, 0.022, facing_robot((-0.034, 0.0, 0.026), tilt_deg=20.0))
-    grasps = {"top": top_grasp(0.092, pitch_deg=15.0, yaw_deg=-30.0, drop_m=0.03)}
+    grasps = {"top": top_grasp(0.092, pitch_deg=15.0, yaw_deg=TOY_YAW_DEG, drop_m=0.03)}
     return ObjectDef("toy", "toy", geoms, 0.04, 0.8, (m,), grasps=grasps)
 
 

@@ -12,13 +12,10 @@ from praxis_cli.tasks import get_task
 ROOT = Path(__file__).resolve().parents[2]
 SKILLS = sorted((ROOT / "skills").glob("*.skill.json"))
 ARM_SIDES = {"L": ("left",), "R": ("right",), "both": ("left", "right")}
-# Arms the default compile cannot see in a sample demo today (docs/COMPILE.md, "Sample skills"): MediaPipe
-# finds the hand in too few frames (below CompileOptions.min_detection_rate), so the arm is left out.
-KNOWN_MISSING_ARMS = {
-    ("hand_over", "left"): "left hand detected in 18% of the frames (floor 20%)",
-    ("pour_water", "right"): "right hand detected in 14% of the frames (fully visible in 8%)",
-    ("pull_drawer", "left"): "left hand detected in 10% of the frames (fully visible in 12%)",
-}
+# Arms the default compile cannot see in a sample demo (docs/COMPILE.md, "Sample skills"): MediaPipe finds
+# the hand in too few frames (below CompileOptions.min_detection_rate), so the arm is left out. None since the
+# lens blur and the turned grasps of session 2 (three arms were missing before).
+KNOWN_MISSING_ARMS: dict[tuple[str, str], str] = {}
 REGENERATED = "pour_water"  # the fastest sample to compile
 
 

@@ -31,6 +31,8 @@ LEFT_TOP_YAW_DEG = -70.0
 # fingers by 0.6 cm at 7 cm up and 1.1 cm at 10 cm; 8 cm, since at 10 cm the turned wrist lay 6 mm out of the
 # G1 arm's reach.
 APPROACH_LIFT_M = 0.08
+TRAY_YAW_DEG = -35.0
+"""The left hand's turn over the tray [deg] (see ``demo_script``)."""
 
 
 def _tray() -> ObjectDef:
@@ -94,13 +96,14 @@ def demo_script(task: TaskDefinition, layout: Layout, *, speed: float = 1.0) -> 
 
     T_on_tray = layout["tray"] @ SE3.from_translation((0.02, 0.0, 0.004))
     ch.begin("move to tray")
-    # Over the tray the hand turns back (the cup turns with it, LEFT_TOP_YAW_DEG about its axis): turned, the
-    # placement lay 9-13 cm out of the G1 left arm's reach.
-    ch.move(Side.LEFT, lifted(T_on_tray @ cup.grasp("top"), 0.05), CARRY_S)
+    # Over the tray the hand turns half back (the cup turns with it about its axis): turned fully, the placement
+    # lay 9-13 cm out of the G1 left arm's reach; turned back fully, its back faced the camera again.
+    g_tray = yawed(cup.grasp("top"), TRAY_YAW_DEG)
+    ch.move(Side.LEFT, lifted(T_on_tray @ g_tray, 0.05), CARRY_S)
     ch.end("move to tray")
 
     ch.begin("place cup")
-    ch.move(Side.LEFT, T_on_tray @ cup.grasp("top"), 0.9)
+    ch.move(Side.LEFT, T_on_tray @ g_tray, 0.9)
     relaxed_retreat(ch, Side.LEFT, "cup", rest_pose(Side.LEFT))
     ch.end("place cup")
     return ch.build()

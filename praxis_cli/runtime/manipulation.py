@@ -242,9 +242,9 @@ class SkillRunner:
                 continue
             T_grasp = self.kin.forward(attempt.solved[side][i + 1], str(side))
             T_pre = T_grasp @ SE3.from_translation((0.0, 0.0, -APPROACH_M))
-            result = self.kin.solve_ik(T_pre, str(side), targets[side], self.config.ik)
-            if result.success:
-                targets[side] = np.array(result.q)
+            path = joint_path(self.kin, str(side), targets[side], [T_pre], self.config.ik)  # on the line, tightly
+            if path is not None:
+                targets[side] = path[-1]
 
     def _clear_transits(self, schedule: Schedule, k: int, attempt: _Attempt, targets: dict[Side, np.ndarray],
                         motors: dict[Side, np.ndarray], height_m: float) -> None:

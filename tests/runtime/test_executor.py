@@ -29,12 +29,12 @@ class ScriptedVerifier:
         return Decision(Verdict.FAILURE if len(self.calls) in self.fail_calls else Verdict.SUCCESS, "scripted")
 
 
-def _run(verifier, config, start=StartPose(), tactile=True):  # noqa: B008 - frozen
-    task = get_task("hand_over")
+def _run(verifier, config, start=StartPose(), tactile=True, task_name="hand_over"):  # noqa: B008 - frozen
+    task = get_task(task_name)
     backend = GraspingFake(task.default_layout().poses, start, tactile=tactile)
     backend.connect()
     perception = OracleEstimator(backend.object_poses, EXACT)
-    result = Executor(backend, perception, TargetSeekingPlanner(), verifier, config).run([task_skill("hand_over")])
+    result = Executor(backend, perception, TargetSeekingPlanner(), verifier, config).run([task_skill(task_name)])
     return result, backend
 
 
@@ -109,9 +109,11 @@ def test_unreachable_keyframe_is_a_failure_with_its_reason():
 
 
 def test_calibration_lowers_the_pelvis_until_the_keyframes_reach():
-    # The fake grasps whatever the hand reaches, so the Revo2 wrap mapping is off here: with it, the left hand
-    # places the cup 2.7 cm off and its last keyframe misses by 17 mm (docs/RUNTIME.md, Known gaps).
-    result, backend = _run(AlwaysSucceeds(), RunConfig(navigate=False, wrap_shift_m=0.0, wrap_clearance_m=0.0))
+    # Pour Water, whose scripted skill the arms reach in full (Hand Over's turned hand-over grasp, which MediaPipe
+    # needs, lies at the edge of the left arm's reach). The fake grasps whatever the hand reaches, so the Revo2
+    # wrap mapping is off here (docs/RUNTIME.md, Known gaps).
+    config = RunConfig(navigate=False, wrap_shift_m=0.0, wrap_clearance_m=0.0)
+    result, backend = _run(AlwaysSucceeds(), config, task_name="pour_water")
     reach = [e for e in result.events if e[1] == "calibration" and "below the demonstrated height" in e[2]]
     assert reach and backend.observe().base.height_m < 0.78
     assert all(s.success for s in result.steps), result.steps

@@ -27,9 +27,9 @@ class MarkerDetection:
 
 
 SOFT_IMAGE_PARAMETERS: dict[str, float] = {
-    "adaptiveThreshWinSizeMin": 3,
-    "adaptiveThreshWinSizeMax": 33,
-    "adaptiveThreshWinSizeStep": 2,
+    "adaptiveThreshWinSizeMin": 5,
+    "adaptiveThreshWinSizeMax": 21,
+    "adaptiveThreshWinSizeStep": 4,
     "adaptiveThreshConstant": 3,
     "perspectiveRemovePixelPerCell": 10,
     "perspectiveRemoveIgnoredMarginPerCell": 0.3,
@@ -38,9 +38,11 @@ SOFT_IMAGE_PARAMETERS: dict[str, float] = {
     "polygonalApproxAccuracyRate": 0.06,
 }
 """Detector settings for soft images: small markers (2-2.5 cm at 0.5 m, 20-30 px) through a lens PSF of
-sigma 2 px at 640x480 (the synthetic demos' default blur). With OpenCV's defaults the cup's marker was found
-in 0 of 12 sampled Pour Water frames, with these in 12 of 12. They also admit more false ids: ids outside the
-task's markers are ignored and a found marker's pose must agree with the depth image (``tracker.py``)."""
+sigma 2 px at 640x480 (the synthetic demos' default blur). On Pour Water's sample demo the cup's marker was
+found in 0 of 12 frames sampled every 20th with OpenCV's defaults; with these settings in 18 of 24 sampled
+every 10th (24 of 24 with threshold windows 3..33 in steps of 2, but at 9.7 instead of 3.2 ms per 640x480
+frame, which took end-to-end compile below 30 fps). They also admit more false ids: ids outside the task's
+markers are ignored and a found marker's pose must agree with the depth image (``tracker.py``)."""
 
 
 def make_detector(dictionary: str):  # noqa: ANN201 - cv2 type

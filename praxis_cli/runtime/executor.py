@@ -234,8 +234,8 @@ class Executor:
         steps = schedule.steps()
         # Step-wise success is how far the skill got in its best attempt: a retry that fails earlier (the cup
         # knocked over by the failed attempt) does not undo the steps an earlier attempt accomplished.
-        failed_step = schedule.knots[best.failed_knot].step if best.failed_knot is not None else None
-        outcome = best if outcome.failed_knot is not None else outcome
+        outcome = best
+        failed_step = schedule.knots[outcome.failed_knot].step if outcome.failed_knot is not None else None
         rows, reached = [], True
         duration = self.loop.t_s - t0
         for step in [s.name for s in skill.steps]:

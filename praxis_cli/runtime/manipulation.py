@@ -18,7 +18,7 @@ import numpy as np
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.runtime.approach import APPROACH_M, approach_poses, is_grasp_approach, joint_path, straight_samples
-from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance, segment_clearance
+from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, mapped_target
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
@@ -29,6 +29,7 @@ from praxis_cli.runtime.schedule import Schedule, interpolate_targets
 from praxis_cli.runtime.tactile import TactileRegulator
 from praxis_cli.runtime.trajectory import JointLimits, plan_path
 from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier, VerifierQuery
+from praxis_cli.runtime.vias import ViaPlanner
 from praxis_cli.schema import Keyframe
 
 
@@ -66,6 +67,7 @@ class SkillRunner:
                  obstacles: Mapping[str, ObjectBounds] | None = None) -> None:
         self.loop, self.verifier, self.config, self.kin = loop, verifier, config, kin
         self.obstacles = dict(obstacles or {})
+        self.vias = ViaPlanner(kin, config.ik)
         self.regulators = {s: TactileRegulator(config.tactile_config) for s in Side}
         sc = config.safety
         n = 14 + 12
@@ -89,10 +91,9 @@ class SkillRunner:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
             motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k)) for s in schedule.sides}
             self._use_robot_pregrasps(schedule, k, attempt, targets)
-            if k == 0:
-                self._enter_from_above(targets, {s: ENTRY_LIFT_M for s in schedule.sides}, height_m)
-            else:
-                self._clear_transits(schedule, k, attempt, targets, motors, height_m)
+            vias = self._entry_vias(targets) if k == 0 else self._transit_vias(schedule, k, attempt, targets, motors)
+            if vias:
+                self._move({**targets, **vias}, {}, {}, 0.0, height_m)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
             paths = self._approach_paths(schedule, k, targets)
             self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m, paths)
@@ -203,26 +204,10 @@ class SkillRunner:
                                     {"waypoints": len(path)})
         return paths
 
-    def _enter_from_above(self, targets: dict[Side, np.ndarray], sides: dict[Side, float], height_m: float) -> None:
-        """Bring each arm in ``sides`` that is far from its target over it first, ``sides[side]`` [m] higher.
-
-        From the carry posture (hands raised at the chest) a joint-space blend to a first target beside an
-        object swings the fingers down through it (Pour Water's 20 cm bottle was knocked over that way), and so
-        does an empty hand's swing from its waiting pose to a demonstrated pre-grasp beside a tall object.
-        """
-        above = dict(targets)
-        for side, lift_m in sides.items():
-            q = targets[side]
-            T = self.kin.forward(q, str(side))
-            here = self.kin.forward(self.loop.state.arm[side], str(side))
-            if np.linalg.norm(T.translation - here.translation) < 0.05:
-                continue
-            lifted = SE3.from_translation((0.0, 0.0, lift_m)) @ T
-            result = self.kin.solve_ik(lifted, str(side), q, self.config.ik)
-            if result.success:
-                above[side] = np.array(result.q)
-        if any(above[s] is not targets[s] for s in above):
-            self._move(above, {}, {}, 0.0, height_m)
+    def _entry_vias(self, targets: dict[Side, np.ndarray]) -> dict[Side, np.ndarray]:
+        """Before the first knot, each arm far from its target goes over it first (``vias.py``)."""
+        vias = {s: self.vias.entry(s, self.loop.state.arm[s], q) for s, q in targets.items()}
+        return {s: v for s, v in vias.items() if v is not None}
 
     def _use_robot_pregrasps(self, schedule: Schedule, k: int, attempt: _Attempt,
                              targets: dict[Side, np.ndarray]) -> None:
@@ -246,39 +231,22 @@ class SkillRunner:
             if path is not None:
                 targets[side] = path[-1]
 
-    def _clear_transits(self, schedule: Schedule, k: int, attempt: _Attempt, targets: dict[Side, np.ndarray],
-                        motors: dict[Side, np.ndarray], height_m: float) -> None:
-        """Send an empty hand whose segment to knot ``k`` passes an object over it first (``clearance.py``)."""
+    def _transit_vias(self, schedule: Schedule, k: int, attempt: _Attempt, targets: dict[Side, np.ndarray],
+                      motors: dict[Side, np.ndarray]) -> dict[Side, np.ndarray]:
+        """Vias over the target for the empty hands whose segment to knot ``k`` passes an object (``vias.py``)."""
         objects = self._obstacle_poses()
-        lifts = {}
+        vias = {}
         for side in schedule.knots[k].keyframes:
-            if side in attempt.in_hand or in_grasp(schedule, side, k) or not objects:
+            if side in attempt.in_hand or in_grasp(schedule, side, k):
                 continue
-            q0, q1 = self.loop.state.arm[side], targets[side]
             aux = float(max(motors[side][1], self.loop.state.hands.get(side, np.zeros(6))[1]))
-            at_target = hand_clearance(self.kin.forward(q1, str(side)), objects, str(side), aux)[0]
-            need = min(TRANSIT_CLEARANCE_M, at_target - 1e-3)
-            clearance, name = segment_clearance(self.kin, str(side), q0, q1, objects, thumb_aux_units=aux)
-            if clearance < need:
-                lifts[side] = self._lift_clearing(side, q0, q1, objects, need, aux)
-                self.loop.log.event(self.loop.t_s, "manipulation", f"{side} passes over {name}",
-                                    {"clearance_m": clearance, "lift_m": lifts[side]})
-        self._enter_from_above(targets, {s: v for s, v in lifts.items() if v is not None}, height_m)
-
-    def _lift_clearing(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects, need: float,  # noqa: ANN001
-                       aux: float) -> float | None:
-        """The lowest of ``TRANSIT_LIFTS_M`` whose two segments via the lifted target keep ``need`` [m]."""
-        T = self.kin.forward(q1, str(side))
-        for lift in TRANSIT_LIFTS_M:
-            result = self.kin.solve_ik(SE3.from_translation((0.0, 0.0, lift)) @ T, str(side), q1, self.config.ik)
-            if not result.success:
-                continue
-            qv = np.array(result.q)
-            legs = ((q0, qv), (qv, q1))
-            clear = [segment_clearance(self.kin, str(side), a, b, objects, thumb_aux_units=aux)[0] for a, b in legs]
-            if min(clear) >= need:
-                return lift
-        return None
+            via, clearance, name = self.vias.transit(side, self.loop.state.arm[side], targets[side], objects, aux)
+            if name:
+                text = f"{side} passes over {name}" if via is not None else f"{side} passes {name}: no clear way over"
+                self.loop.log.event(self.loop.t_s, "manipulation", text, {"clearance_m": clearance})
+            if via is not None:
+                vias[side] = via
+        return vias
 
     def _obstacle_poses(self) -> dict[str, tuple[SE3, ObjectBounds]]:
         poses = self.loop.state.estimate.poses
@@ -418,12 +386,6 @@ def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: t
     return T_reference @ T_robot_ref.inverse() @ demo_held.to_se3() @ T_ee_held.inverse()
 
 
-ENTRY_LIFT_M = 0.20
-"""How far above its first target an arm enters a skill from the carry posture [m]."""
-TRANSIT_CLEARANCE_M = 0.03
-"""Least clearance of an empty hand from every object on a transit move before it goes over instead [m]."""
-TRANSIT_LIFTS_M = (0.06, 0.12, 0.20)
-"""Heights above its target [m] at which an empty hand may pass over to keep that clearance."""
 def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]) -> np.ndarray:
     """(m, 26) rows from ``start`` to ``end``, linear except the arms given a joint path (resampled to m rows).
 
@@ -475,4 +437,4 @@ def _previous(solved: dict[int, np.ndarray], i: int) -> np.ndarray | None:
     return solved[max(earlier)] if earlier else None
 
 
-__all__ = ["ENTRY_LIFT_M", "TRANSIT_CLEARANCE_M", "TRANSIT_LIFTS_M", "AttemptOutcome", "SkillRunner"]
+__all__ = ["AttemptOutcome", "SkillRunner"]

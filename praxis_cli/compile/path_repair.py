@@ -62,11 +62,11 @@ def drop_colliding_paths(skill: SkillV1, report: SkillReport, check: CheckOption
     """
     dropped: list[tuple[str, Keyframe, str]] = []
     for _ in range(max_drops):
-        bad = next((p for p in report.paths if not p.collision_free), None)
-        target = None if bad is None else _ending_keyframe(skill, bad.t_end_s)
-        if bad is None or target is None:
+        found = next(((p, t) for p in report.paths if not p.collision_free
+                      for t in [_ending_keyframe(skill, p.t_end_s)] if t is not None), None)
+        if found is None:
             break
-        side, i = target
+        bad, (side, i) = found
         kfs = list(getattr(skill.arms, side))
         reason = f"path {bad.t_start_s:.2f}-{bad.t_end_s:.2f} s: " + "; ".join(bad.reasons)
         dropped.append((side, kfs.pop(i), reason))

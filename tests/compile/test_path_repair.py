@@ -26,17 +26,30 @@ def test_a_closure_faster_than_the_step_limit_is_spread_over_the_next_keyframes(
     assert limit_motor_steps(skill, 1000) == skill  # nothing to limit: the same skill
 
 
-def test_a_skill_with_free_paths_is_left_alone_and_drops_never_take_an_arms_ends():
+def test_a_skill_with_free_paths_is_left_alone():
     skill = build_skill(6, seed=2)
     check = CheckOptions()
     report = check_skill(skill, options=check)
-    out, _, dropped = drop_colliding_paths(skill, report, check, None, None)
-    if all(p.collision_free for p in report.paths):
-        assert out == skill and dropped == []
-    for side in ("left", "right"):
-        kept = [kf.t_s for kf in getattr(out.arms, side)]
-        original = [kf.t_s for kf in getattr(skill.arms, side)]
-        assert kept[0] == original[0] and kept[-1] == original[-1]
+    assert report.paths and all(p.collision_free for p in report.paths)
+    out, out_report, dropped = drop_colliding_paths(skill, report, check, None, None)
+    assert out == skill and out_report is report and dropped == []
+
+
+def test_an_arms_first_and_last_keyframes_are_never_dropped_and_a_later_path_is_still_mended(monkeypatch):
+    import dataclasses
+
+    import praxis_cli.compile.path_repair as pr
+
+    skill = build_skill(4, seed=4, sides=("right",))
+    report = check_skill(skill, options=CheckOptions())
+    ends = [skill.arms.right[0].t_s, skill.arms.right[-1].t_s, skill.arms.right[2].t_s]
+    bad = tuple(dataclasses.replace(report.paths[0], t_start_s=0.0, t_end_s=t, collision_free=False) for t in ends)
+    report = dataclasses.replace(report, paths=bad)
+    ends_only = dataclasses.replace(report, paths=bad[:2])
+    monkeypatch.setattr(pr, "check_skill", lambda s, **_: ends_only)
+    out, _, dropped = drop_colliding_paths(skill, report, CheckOptions(), None, None)
+    assert [kf.t_s for kf in out.arms.right] == [kf.t_s for i, kf in enumerate(skill.arms.right) if i != 2]
+    assert len(dropped) == 1  # then only the end keyframes' paths are left: nothing more is dropped
 
 
 def test_the_keyframe_ending_a_colliding_path_is_dropped_with_the_paths_reason(monkeypatch):

@@ -26,7 +26,9 @@ def _open_hand_points() -> np.ndarray:
     """(N, 3) points [m] of the open Revo2 hand in ``{side}_ee`` (x to the fingers, z out of the palm)."""
     palm = [(x, y, z) for x in (0.005, 0.045, 0.085) for y in (-0.035, 0.0, 0.035) for z in (-0.018, 0.01)]
     fingers = [(x, y, 0.0) for x in (0.105, 0.125, 0.145) for y in (-0.03, -0.01, 0.01, 0.03)]
-    return np.array(palm + fingers, dtype=float)
+    out = np.array(palm + fingers, dtype=float)
+    out.setflags(write=False)
+    return out
 
 
 HAND_POINTS_EE = _open_hand_points()
@@ -61,7 +63,7 @@ class ObjectBounds:
     z_max_m: float
 
 
-def _geom_corners(g: GeomDef) -> np.ndarray:
+def _geom_extremes(g: GeomDef) -> np.ndarray:
     """(M, 3) extreme points of the geom in the object frame [m]: box corners, or rims of round geoms."""
     if g.shape == "box":
         local = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * np.asarray(g.size[:3])
@@ -78,10 +80,10 @@ def object_bounds(task: TaskDefinition) -> dict[str, ObjectBounds]:
     """Object name -> its bounding cylinder, for every movable task object with collision geoms."""
     out = {}
     for obj in task.objects:
-        pts = [_geom_corners(g) for g in obj.geoms if g.collide]
+        pts = [_geom_extremes(g) for g in obj.geoms if g.collide]
         for part in obj.parts:  # at the joint's zero
             R, t = part.T_object_part.rotation.as_matrix(), part.T_object_part.translation
-            pts += [_geom_corners(g) @ R.T + t for g in part.geoms if g.collide]
+            pts += [_geom_extremes(g) @ R.T + t for g in part.geoms if g.collide]
         if not pts:
             continue
         pts = np.concatenate(pts)

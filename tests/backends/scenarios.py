@@ -8,6 +8,7 @@ from praxis_cli.backends.limits import arm_joints
 from praxis_cli.geometry import SE3, SO3, Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.runtime.interface import Backend, Command
+from praxis_cli.runtime.tactile import FINGER_MOTOR
 from praxis_cli.tasks import Layout
 from praxis_cli.tasks.fixtures import TABLE_TOP_Z
 
@@ -61,10 +62,6 @@ def cup_grasp_waypoints(layout: Layout) -> list[np.ndarray]:
     return out
 
 
-MOTOR_OF_FINGER = (0, 2, 3, 4, 5)
-"""SDK motor index of each tactile finger (thumb, index, middle, ring, pinky)."""
-
-
 def close_to_contact(
     backend: Backend, side: Side, thumb_aux: int, *, tau_n: float = 0.3, squeeze: int = 50, seconds: float = 2.0
 ) -> None:
@@ -75,7 +72,7 @@ def close_to_contact(
     for _ in range(round(seconds / 0.02)):
         obs = backend.observe()
         force, measured = obs.tactile[side].normal_force_n, obs.hand_motors[side]
-        for finger, motor in enumerate(MOTOR_OF_FINGER):
+        for finger, motor in enumerate(FINGER_MOTOR):
             if not touched[finger] and force[finger] > tau_n:
                 touched[finger] = True
                 cmd[motor] = min(1000.0, measured[motor] + squeeze)

@@ -36,7 +36,8 @@ class CalibrationConfig:
         rate_hz: Rate at which commands are recomputed [Hz].
         settle_s: Time the errors must stay inside the deadbands [s].
         timeout_s: Give up after this long [s].
-        capture_radius_m: Navigation success: every object within this distance of (x_ref, y_ref) in xy [m].
+        capture_radius_m: Navigation success: every object within this distance of (x_ref, y_ref) in xy [m]
+            (navigation stops up to 0.7 m short of the objects, ``navigation.StoppingRegion``).
     """
 
     x_ref_m: float = 0.4
@@ -55,7 +56,7 @@ class CalibrationConfig:
     rate_hz: float = 10.0
     settle_s: float = 0.4
     timeout_s: float = 20.0
-    capture_radius_m: float = 0.3
+    capture_radius_m: float = 0.4
 
     def as_dict(self) -> dict[str, object]:
         """The parameters as a JSON-ready dict."""

@@ -172,20 +172,25 @@ class StoppingRegion:
 
     Attributes:
         x_stop_m: Stop once the target is at most this far ahead [m].
+        x_near_m: A forward step never aims closer than this [m]; where even one 25 cm step would, the robot
+            stops short and calibration closes the rest. The G1's pelvis touches the table's edge 7 cm in front
+            of it: a last step from 0.62 m had left the target 0.34 m ahead, and lowering the pelvis there
+            pitched the torso onto Pour Water's bottle.
         x_min_m: Never closer than this [m] (too close: stop anyway, calibration backs off).
         y_tol_m: Lateral tolerance before sidestepping [m].
         heading_tol_rad: Bearing tolerance before turning [rad].
     """
 
     x_stop_m: float = 0.6
+    x_near_m: float = 0.45
     x_min_m: float = 0.25
     y_tol_m: float = 0.12
     heading_tol_rad: float = math.radians(10.0)
 
     def contains(self, target_robot: np.ndarray) -> bool:
-        """Whether a target point puts the robot in the region."""
+        """Whether a target point puts the robot in the region (or as near it as a whole step allows)."""
         x, y = float(target_robot[0]), float(target_robot[1])
-        return self.x_min_m <= x <= self.x_stop_m and abs(y) <= self.y_tol_m
+        return self.x_min_m <= x <= max(self.x_stop_m, self.x_near_m + STEP_M) and abs(y) <= self.y_tol_m
 
 
 class TargetSeekingPlanner:
@@ -218,8 +223,8 @@ class TargetSeekingPlanner:
             return "stop"
         if abs(bearing) > self.region.heading_tol_rad and x > self.region.x_stop_m + 0.3:
             return _turn_text(bearing)
-        if x > self.region.x_stop_m:
-            return _forward_text(x - self.region.x_stop_m)
+        if x > self.region.x_stop_m and x - STEP_M >= self.region.x_near_m:
+            return _forward_text(x - self.region.x_stop_m, x - self.region.x_near_m)
         return _side_text(y)
 
 
@@ -233,9 +238,14 @@ def _turn_text(bearing_rad: float) -> str:
     return f"The next action is turn {'left' if bearing_rad > 0 else 'right'} {deg} degrees."
 
 
-def _forward_text(remaining_m: float) -> str:
-    cm = 25 * int(min(3, max(1, math.floor(remaining_m / 0.25))))
-    return f"The next action is move forward {cm} cm."
+STEP_M = 0.25
+"""NaVILA's unit of forward motion [m]."""
+
+
+def _forward_text(remaining_m: float, allowed_m: float) -> str:
+    """At least one step, at most ``allowed_m`` [m], about ``remaining_m`` [m]."""
+    units = min(3, max(1, math.floor(remaining_m / STEP_M)), math.floor(allowed_m / STEP_M))
+    return f"The next action is move forward {25 * units} cm."
 
 
 def _side_text(y_m: float) -> str:

@@ -63,3 +63,14 @@ def test_planner_turns_then_walks_then_stops():
     assert p.next_action(view((0.45, 0.0))) == "stop"
     assert "move right" in p.next_action(view((0.5, -0.3)))
     assert "turn" in p.next_action(NavigationView(0.0, None, SE3.identity()))
+
+
+@pytest.mark.parametrize("x", np.linspace(0.62, 3.0, 40))
+def test_planner_never_steps_closer_than_the_near_limit(x):
+    region = StoppingRegion()
+    action = parse_action(TargetSeekingPlanner(region).next_action(NavigationView(0.0, np.array([x, 0.0, 0.0]),
+                                                                                  SE3.identity())))
+    if action.kind.value == "stop":
+        assert x <= region.x_near_m + 0.25  # one step would have gone too near
+    else:
+        assert action.kind.value == "move forward" and x - action.amount / 100.0 >= region.x_near_m - 1e-9

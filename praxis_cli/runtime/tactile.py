@@ -3,6 +3,9 @@
 Per finger i: contact c_i = [f_n,i > tau_n]; the grasp is stable once sum c_i >= M. Then the contact stiffness
 kappa = mean(Δf_n,i / Δx_n,i) over contacting fingers, the grasp force f* = clip(alpha kappa + beta, f_min,
 f_max), and per finger f*_n,i = max(f*, ||f_t,i|| / (mu_i - delta)) (no slip under Coulomb friction). The
+thumb opposes the fingers, so by force balance it presses with their sum: its target is at least the sum of the
+contacting fingers' normal forces (:func:`opposed_targets`). Regulated to f* alone, an opposed thumb under three
+fingers at 8 N each read 16 N, was opened to its floor, and the paper cup slid out of the hand. The
 regulator acts on the hand motor commands after the demonstrated feed-forward closure: an integral law moves
 each contacting finger's motor by k_f (f*_n,i - f_n,i), at most ``band_units`` below the feed-forward command.
 
@@ -102,6 +105,14 @@ def finger_targets(f_star: float, tangential_force_n: np.ndarray, config: Tactil
     return np.maximum(f_star, ft / (np.asarray(config.mu) - config.delta))
 
 
+def opposed_targets(targets_n: np.ndarray, normal_force_n: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """(5,) targets [N] with the thumb's (index 0) raised to the sum of the other contacting fingers' forces."""
+    out = np.asarray(targets_n, float).copy()
+    others = np.asarray(normal_force_n, float)[1:] * np.asarray(c, bool)[1:]
+    out[0] = max(out[0], float(others.sum()))
+    return out
+
+
 @dataclass
 class RegulatorState:
     """What the regulator remembers between ticks (one hand)."""
@@ -184,7 +195,8 @@ class TactileRegulator:
             return self._output(ff, False, c, 0.0, np.zeros(5))
         st.engaged = True
         f_star = grasp_force(st.kappa if st.kappa is not None else 0.0, c_cfg)
-        targets = finger_targets(f_star, reading.tangential_force_n, c_cfg)
+        targets = opposed_targets(finger_targets(f_star, reading.tangential_force_n, c_cfg),
+                                  reading.normal_force_n, c)
         error = np.where(c, targets - reading.normal_force_n, 0.0)
         for finger, motor in enumerate(FINGER_MOTOR):
             seek[motor] += c_cfg.gain_units_per_n_s * error[finger] * dt
@@ -254,6 +266,7 @@ __all__ = [
     "TactileRegulator",
     "contacts",
     "finger_targets",
+    "opposed_targets",
     "grasp_force",
     "stable",
     "stiffness",

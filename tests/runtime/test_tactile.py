@@ -8,6 +8,7 @@ from praxis_cli.runtime.tactile import (
     contacts,
     finger_targets,
     grasp_force,
+    opposed_targets,
     stable,
     stiffness,
 )
@@ -23,6 +24,14 @@ def test_formulas():
     assert grasp_force(100.0, cfg) == 2.0 and grasp_force(1e6, cfg) == 5.0 and grasp_force(0.0, cfg) == 1.5
     targets = finger_targets(2.0, np.array([[0.0, 0.0], [3.0, 0.0], [0.0, 0.6], [0, 0], [0, 0]]), cfg)
     assert targets == pytest.approx([2.0, 5.0, 2.0, 2.0, 2.0])
+
+
+def test_the_thumb_target_balances_the_fingers_it_opposes():
+    forces = np.array([16.0, 8.0, 7.0, 6.0, 3.0])
+    c = np.array([True, True, True, True, False])
+    out = opposed_targets(np.full(5, 8.0), forces, c)
+    assert out.tolist() == [21.0, 8.0, 8.0, 8.0, 8.0]  # the pinky is not in contact
+    assert opposed_targets(np.full(5, 8.0), np.zeros(5), np.zeros(5, bool))[0] == 8.0
 
 
 def test_regulator_squeezes_until_target_and_resets_on_open():

@@ -50,17 +50,20 @@ def thumb_points(side: str, thumb_aux_units: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ObjectBounds:
-    """A vertical cylinder bounding an object in its own frame.
+    """A vertical cylinder bounding an object in its own frame, and whether the object is round.
 
     Attributes:
         radius_m: Largest distance of any collision geom from the object's z axis [m].
         z_min_m: Lowest point [m].
         z_max_m: Highest point [m].
+        round_about_z: The object is round about its z axis (``ObjectDef.round_about_z``): its perceived spin
+            is not used for re-grounding (``regrounding.align_spin``).
     """
 
     radius_m: float
     z_min_m: float
     z_max_m: float
+    round_about_z: bool = False
 
 
 def _geom_extremes(g: GeomDef) -> np.ndarray:
@@ -88,7 +91,7 @@ def object_bounds(task: TaskDefinition) -> dict[str, ObjectBounds]:
             continue
         pts = np.concatenate(pts)
         out[obj.name] = ObjectBounds(float(np.hypot(pts[:, 0], pts[:, 1]).max()), float(pts[:, 2].min()),
-                                     float(pts[:, 2].max()))
+                                     float(pts[:, 2].max()), obj.round_about_z)
     return out
 
 

@@ -18,18 +18,18 @@ import numpy as np
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.runtime.approach import APPROACH_M, approach_poses, is_grasp_approach, joint_path, straight_samples
-from praxis_cli.runtime.clearance import ObjectBounds
+from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, mapped_target
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
 from praxis_cli.runtime.loop import ControlLoop, arm_q
-from praxis_cli.runtime.regrounding import Anchor, relative_pose
+from praxis_cli.runtime.regrounding import Anchor, align_spin, relative_pose
 from praxis_cli.runtime.safety import stale
 from praxis_cli.runtime.schedule import Schedule, interpolate_targets
 from praxis_cli.runtime.tactile import TactileRegulator
 from praxis_cli.runtime.trajectory import JointLimits, plan_path
 from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier, VerifierQuery
-from praxis_cli.runtime.vias import ViaPlanner
+from praxis_cli.runtime.vias import TRANSIT_CLEARANCE_M, ViaPlanner
 from praxis_cli.schema import Keyframe
 
 
@@ -90,11 +90,12 @@ class SkillRunner:
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
             motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k)) for s in schedule.sides}
-            self._use_robot_pregrasps(schedule, k, attempt, targets)
-            vias = self._entry_vias(targets) if k == 0 else self._transit_vias(schedule, k, attempt, targets, motors)
-            if vias:
-                self._move({**targets, **vias}, {}, {}, 0.0, height_m)
+            self._use_robot_pregrasps(schedule, k, attempt, targets, motors)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
+            routes = self._entry_vias(targets) if k == 0 else self._transit_vias(schedule, k, attempt, targets, motors)
+            for j in range(max((len(r) for r in routes.values()), default=0)):
+                vias = {s: r[min(j, len(r) - 1)] for s, r in routes.items()}
+                self._move({**targets, **vias}, {}, closed, 0.0, height_m)
             paths = self._approach_paths(schedule, k, targets)
             self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m, paths)
             prev_t = knot.t_s
@@ -135,7 +136,7 @@ class SkillRunner:
         kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
         T_target = kf.T_robot_ee.to_se3()
         if anchor.object is not None and anchor.T_object_ee is not None:
-            T_object = self._reference_pose(side, anchor.object, anchor.anchor_index, i, attempt, store)
+            T_object = self._reference_pose(side, anchor.object, anchor.anchor_index, i, attempt, store, schedule)
             if T_object is None:
                 return f"stale perception: {anchor.object} not seen for {self.config.safety.stale_perception_s} s"
             T_wrist = mapped_target(T_object @ anchor.T_object_ee, schedule.keyframes[side], i,
@@ -161,7 +162,7 @@ class SkillRunner:
         return ""
 
     def _reference_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: _Attempt,
-                        store: bool) -> SE3 | None:
+                        store: bool, schedule: Schedule) -> SE3 | None:
         """The pose a keyframe is re-grounded on.
 
         Where the other hand will carry ``name`` at this knot, or else the perceived pose (anchored on its last
@@ -171,10 +172,10 @@ class SkillRunner:
         held = attempt.in_hand.get(other)
         if held is not None and held[0] == name and other in attempt.knot_ee:
             return attempt.knot_ee[other] @ held[1]
-        return self._object_pose(side, name, anchor_index, i, attempt, store)
+        return self._object_pose(side, name, anchor_index, i, attempt, store, schedule)
 
     def _object_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: _Attempt,
-                     store: bool) -> SE3 | None:
+                     store: bool, schedule: Schedule) -> SE3 | None:
         if anchor_index != i and (side, anchor_index) in attempt.grounded:
             return attempt.grounded[(side, anchor_index)]
         estimate = self.loop.state.estimate
@@ -183,10 +184,17 @@ class SkillRunner:
             estimate = self.loop.fresh_estimate(limit)
             if stale([estimate.age(name, self.loop.t_s)], limit):
                 return None
-        T = estimate.poses[name]
+        T = self._unspun(name, estimate.poses[name], schedule.keyframes[side][anchor_index])
         if store and anchor_index == i:
             attempt.grounded[(side, i)] = T
         return T
+
+    def _unspun(self, name: str, T_robot_object: SE3, kf: Keyframe) -> SE3:
+        """A round object's estimate turned to the spin it had at keyframe ``kf`` (``regrounding.align_spin``)."""
+        bounds, demo = self.obstacles.get(name), kf.object_poses.get(name)
+        if bounds is None or not bounds.round_about_z or demo is None:
+            return T_robot_object
+        return align_spin(T_robot_object, demo.to_se3())
 
     # --- motion --------------------------------------------------------------------------------------
     def _approach_paths(self, schedule: Schedule, k: int, targets: dict[Side, np.ndarray]) -> dict[Side, np.ndarray]:
@@ -204,18 +212,20 @@ class SkillRunner:
                                     {"waypoints": len(path)})
         return paths
 
-    def _entry_vias(self, targets: dict[Side, np.ndarray]) -> dict[Side, np.ndarray]:
+    def _entry_vias(self, targets: dict[Side, np.ndarray]) -> dict[Side, tuple[np.ndarray, ...]]:
         """Before the first knot, each arm far from its target goes over it first (``vias.py``)."""
         vias = {s: self.vias.entry(s, self.loop.state.arm[s], q) for s, q in targets.items()}
-        return {s: v for s, v in vias.items() if v is not None}
+        return {s: (v,) for s, v in vias.items() if v is not None}
 
     def _use_robot_pregrasps(self, schedule: Schedule, k: int, attempt: _Attempt,
-                             targets: dict[Side, np.ndarray]) -> None:
+                             targets: dict[Side, np.ndarray], motors: dict[Side, np.ndarray]) -> None:
         """Replace a demonstrated pre-grasp (the keyframe before a grasp approach) by the robot's own one.
 
         A person's pre-grasp beside a tall object is too close for the larger Revo2 (Pour Water's bottle was
         pushed there); the straight approach starts ``APPROACH_M`` back along the palm normal of the mapped
-        grasp anyway, so the hand goes there directly. Kept when that pose has no IK solution.
+        grasp anyway, so the hand goes there directly, or farther back along that line (``PREGRASP_BACKOFFS_M``)
+        where the hand, its thumb shaped for the grasp, would be within ``TRANSIT_CLEARANCE_M`` of an object.
+        Kept when no such pose has an IK solution.
         """
         if not self.config.straight_approach:
             return
@@ -226,13 +236,22 @@ class SkillRunner:
             if self._solve(schedule, side, i + 1, attempt, store=False):
                 continue
             T_grasp = self.kin.forward(attempt.solved[side][i + 1], str(side))
-            T_pre = T_grasp @ SE3.from_translation((0.0, 0.0, -APPROACH_M))
-            path = joint_path(self.kin, str(side), targets[side], [T_pre], self.config.ik)  # on the line, tightly
-            if path is not None:
-                targets[side] = path[-1]
+            for T_pre in self._pregrasps(side, T_grasp, float(motors[side][1])):
+                path = joint_path(self.kin, str(side), targets[side], [T_pre], self.config.ik)  # on the line, tightly
+                if path is not None:
+                    targets[side] = path[-1]
+                    break
+
+    def _pregrasps(self, side: Side, T_grasp: SE3, thumb_aux_units: float) -> list[SE3]:
+        """Pre-grasp candidates back along the palm normal: the first clear of the objects, then the rest."""
+        poses = [T_grasp @ SE3.from_translation((0.0, 0.0, -back)) for back in PREGRASP_BACKOFFS_M]
+        objects = self._obstacle_poses()
+        clear = [hand_clearance(T, objects, str(side), thumb_aux_units)[0] >= TRANSIT_CLEARANCE_M for T in poses]
+        first = clear.index(True) if True in clear else 0
+        return [poses[first]] + [T for j, T in enumerate(poses) if j != first]
 
     def _transit_vias(self, schedule: Schedule, k: int, attempt: _Attempt, targets: dict[Side, np.ndarray],
-                      motors: dict[Side, np.ndarray]) -> dict[Side, np.ndarray]:
+                      motors: dict[Side, np.ndarray]) -> dict[Side, tuple[np.ndarray, ...]]:
         """Vias over the target for the empty hands whose segment to knot ``k`` passes an object (``vias.py``)."""
         objects = self._obstacle_poses()
         vias = {}
@@ -305,19 +324,22 @@ class SkillRunner:
                 continue
             if side in attempt.in_hand:
                 continue
-            name = self._grasped_object(schedule, side, k)
+            name, kf = self._grasped_object(schedule, side, k)
             estimate = self.loop.fresh_estimate(0.5)
-            if name is not None and name in estimate.poses:
+            if name is not None and kf is not None and name in estimate.poses:
                 T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
-                attempt.in_hand[side] = (name, T_ee.inverse() @ estimate.poses[name])
+                attempt.in_hand[side] = (name, T_ee.inverse() @ self._unspun(name, estimate.poses[name], kf))
                 self.loop.log.event(self.loop.t_s, "manipulation", f"{side} hand holds {name}",
                                     {"T_ee_object_xyz": list(attempt.in_hand[side][1].translation)})
 
-    def _grasped_object(self, schedule: Schedule, side: Side, k: int) -> str | None:
-        """The object a closure at knot ``k`` takes: the reference of ``side``'s latest keyframe."""
+    def _grasped_object(self, schedule: Schedule, side: Side, k: int) -> tuple[str | None, Keyframe | None]:
+        """The object a closure at knot ``k`` takes (the reference of ``side``'s latest keyframe), and that keyframe."""
         times = [kf.t_s for kf in schedule.keyframes[side]]
         before = [i for i, t in enumerate(times) if t <= schedule.knots[k].t_s + 1e-9]
-        return schedule.keyframes[side][before[-1]].reference_object if before else None
+        if not before:
+            return None, None
+        kf = schedule.keyframes[side][before[-1]]
+        return kf.reference_object, kf
 
     def _settle_grasps(self, schedule: Schedule, k: int, closed: dict[Side, bool], height_m: float) -> None:
         """After a demonstrated closure, hold still while the fingers close to contact (tactile on only)."""
@@ -404,6 +426,8 @@ def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]
     return rows
 
 
+PREGRASP_BACKOFFS_M = (APPROACH_M, APPROACH_M + 0.03, APPROACH_M + 0.06)
+"""Distances back along the palm normal from a grasp at which the robot's pre-grasp may be [m]."""
 AWAY_M = 0.15
 """An open hand farther than this from its reference object is waiting, not interacting with it [m]."""
 

@@ -5,6 +5,11 @@ demonstration. While the hand carries that object, its demonstrated pose moves w
 on the object's live pose would freeze the hand. Each keyframe is therefore anchored on the object's last
 *resting* demonstrated pose (the keyframe where the carry began; the keyframe itself when the object is at
 rest), and the live estimate of the object at that resting moment: ``T̂_a = T̂_o,anchor (T_o,anchor^-1 T_a)``.
+An object held still in the closed hand (lifted, waiting) is not at rest: the carry goes on through it.
+
+Round objects (a cup, a bottle) have no meaningful spin about their axis: the marker that perception reads
+turns with the object when a hand nudges it, and re-grounding on that spin would swing the grasp around the
+object. :func:`align_spin` turns such an estimate to the spin closest to the demonstrated pose.
 """
 
 from __future__ import annotations
@@ -16,6 +21,8 @@ import numpy as np
 from praxis_cli.geometry import SE3, Side, mirror_sagittal
 from praxis_cli.schema import Keyframe, Pose, Skill
 
+CLOSED_SUM = 1500
+"""A hand whose six motor commands sum to at least this is closed (holding) [units]."""
 MOVED_M = 0.01
 """An object displaced by more than this between consecutive keyframes is being carried [m]."""
 MOVED_RAD = np.deg2rad(5.0)
@@ -28,6 +35,16 @@ ARM_MIRROR_SIGNS = np.array([1.0, -1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
 def reground(T_robot_object_hat: SE3, T_object_ee: SE3) -> SE3:
     """The adapted EE pose ``T̂_robot_ee = T̂_robot_object ΔT`` (the paper's T̂_a = T̂_o ΔT)."""
     return T_robot_object_hat @ T_object_ee
+
+
+def align_spin(T_robot_object_hat: SE3, T_robot_object_ref: SE3) -> SE3:
+    """``T̂_robot_object`` turned about its own z axis to the spin closest to ``T_robot_object_ref``.
+
+    For objects round about their z axis; the position and the axis direction are kept.
+    """
+    M = T_robot_object_hat.rotation.as_matrix().T @ T_robot_object_ref.rotation.as_matrix()
+    theta = float(np.arctan2(M[1, 0] - M[0, 1], M[0, 0] + M[1, 1]))
+    return T_robot_object_hat @ SE3.from_rpy_xyz((0.0, 0.0, theta), (0.0, 0.0, 0.0))
 
 
 def relative_pose(T_robot_object: SE3, T_robot_ee: SE3) -> SE3:
@@ -79,7 +96,9 @@ def anchors(keyframes: list[Keyframe]) -> list[Anchor]:
         j = k
         while j > 0:
             here, before = _object_pose(keyframes[j], name), _object_pose(keyframes[j - 1], name)
-            if here is None or before is None or not _moved(here, before):
+            if here is None or before is None:
+                break
+            if not _moved(here, before) and not _held_still(keyframes, j, name):
                 break
             j -= 1
         T_anchor = _object_pose(keyframes[j], name)
@@ -87,6 +106,25 @@ def anchors(keyframes: list[Keyframe]) -> list[Anchor]:
         out.append(Anchor(name, j, delta, carried=j != k or _carried_next(keyframes, k, name),
                           held=j != k and _relation_fixed(keyframes, k, name)))
     return out
+
+
+def _closed(kf: Keyframe) -> bool:
+    return sum(kf.motor_commands) >= CLOSED_SUM
+
+
+def _held_still(keyframes: list[Keyframe], j: int, name: str) -> bool:
+    """Whether the closed hand held the object still from keyframe j-1 to j after carrying it.
+
+    Held: the hand closed at both and the object fixed relative to the EE; after carrying: it had moved
+    since the hand closed (a grasp closing on the object at rest is not a carry yet).
+    """
+    if not (_closed(keyframes[j - 1]) and _closed(keyframes[j]) and _relation_fixed(keyframes, j, name)):
+        return False
+    i = j - 1
+    while i > 0 and _closed(keyframes[i - 1]):
+        i -= 1
+    first, now = _object_pose(keyframes[i], name), _object_pose(keyframes[j], name)
+    return first is not None and now is not None and _moved(first, now)
 
 
 def _relation_fixed(keyframes: list[Keyframe], k: int, name: str) -> bool:
@@ -148,4 +186,5 @@ def mirror_skill(skill: Skill) -> Skill:
     return skill.model_copy(update={"arms": arms, "steps": steps})
 
 
-__all__ = ["ARM_MIRROR_SIGNS", "Anchor", "anchors", "mirror_skill", "reground", "relative_pose"]
+__all__ = ["ARM_MIRROR_SIGNS", "CLOSED_SUM", "Anchor", "align_spin", "anchors", "mirror_skill", "reground",
+           "relative_pose"]

@@ -13,12 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from praxis_cli.geometry import Side
-from praxis_cli.runtime.regrounding import Anchor, anchors
+from praxis_cli.runtime.regrounding import CLOSED_SUM, Anchor, anchors
 from praxis_cli.schema import Keyframe, Skill
 
 _SAME_TIME_S = 1e-6
-CLOSED_SUM = 1500
-"""A hand whose six motor commands sum to at least this is closed (holding) [units]."""
 OPENING_UNITS = 200
 """A drop of the motor sum larger than this between knots is an opening (release) [units]."""
 

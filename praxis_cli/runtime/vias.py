@@ -3,7 +3,8 @@
 The demonstrated paths between keyframes are a human hand's; a joint-space segment sweeps the larger Revo2
 on an arc. From the carry posture (hands raised at the chest) the blend to a first target beside an object
 swung the fingers down through it (Pour Water's 20 cm bottle was knocked over that way), and so did an empty
-hand's swing from its waiting pose to a pre-grasp beside a tall object. Both go over the target first.
+hand's swing from its waiting pose to a pre-grasp beside a tall object. Both go over the target first; a hand
+waiting low beside an object rises in place before it crosses over (its thumb clipped the bottle otherwise).
 """
 
 from __future__ import annotations
@@ -50,14 +51,14 @@ class ViaPlanner:
         return self.above(side, q_target, ENTRY_LIFT_M) if self.far(side, q_now, q_target) else None
 
     def transit(self, side: Side, q_now: np.ndarray, q_target: np.ndarray, objects: Objects,
-                thumb_aux_units: float) -> tuple[np.ndarray | None, float, str]:
-        """An empty hand's via over its target when its segment would pass too close to an object.
+                thumb_aux_units: float) -> tuple[tuple[np.ndarray, ...] | None, float, str]:
+        """An empty hand's vias over its target when its segment would pass too close to an object.
 
         Too close: within ``TRANSIT_CLEARANCE_M``, or within the target's own clearance if that is less.
 
         Returns:
-            The via (None: no routing needed or none found), the segment's clearance [m] and its object ("" if
-            no routing was needed).
+            The via postures in order (None: no routing needed or none found), the direct segment's clearance
+            [m] and its closest object ("" if no routing was needed).
         """
         if not objects or not self.far(side, q_now, q_target):
             return None, np.inf, ""
@@ -70,17 +71,30 @@ class ViaPlanner:
         return self._clearing(side, q_now, q_target, objects, need, thumb_aux_units), clearance, name
 
     def _clearing(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects: Objects, need: float,
-                  aux: float) -> np.ndarray | None:
-        """The posture over ``q1`` at the lowest of ``TRANSIT_LIFTS_M`` whose two legs keep ``need`` [m]."""
+                  aux: float) -> tuple[np.ndarray, ...] | None:
+        """The lowest route over ``q1`` whose legs keep ``need`` [m].
+
+        At each of ``TRANSIT_LIFTS_M`` in turn: the posture over ``q1``, else the posture over ``q0`` at the same
+        height followed by it (rise, cross, descend).
+        """
         for lift in TRANSIT_LIFTS_M:
             qv = self.above(side, q1, lift)
             if qv is None:
                 continue
-            legs = ((q0, qv), (qv, q1))
-            clear = [segment_clearance(self.kin, str(side), a, b, objects, thumb_aux_units=aux)[0] for a, b in legs]
-            if min(clear) >= need:
-                return qv
+            routes = [(qv,)]
+            rise = float(self.kin.forward(qv, str(side)).translation[2] - self.kin.forward(q0, str(side)).translation[2])
+            qu = self.above(side, q0, rise) if rise > FAR_M else None
+            if qu is not None:
+                routes.append((qu, qv))
+            for route in routes:
+                if self._route_clearance(side, (q0, *route, q1), objects, aux) >= need:
+                    return route
         return None
+
+    def _route_clearance(self, side: Side, postures: tuple[np.ndarray, ...], objects: Objects, aux: float) -> float:
+        """Least clearance [m] of the open hand along the joint-space legs between consecutive ``postures``."""
+        return min(segment_clearance(self.kin, str(side), a, b, objects, thumb_aux_units=aux)[0]
+                   for a, b in zip(postures[:-1], postures[1:]))
 
 
 __all__ = ["ENTRY_LIFT_M", "FAR_M", "TRANSIT_CLEARANCE_M", "TRANSIT_LIFTS_M", "ViaPlanner"]

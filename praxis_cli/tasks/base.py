@@ -154,6 +154,8 @@ class ObjectDef:
         grasps: named wrist poses ``T_object_wrist`` a demonstration uses to hold or drive it.
         rests_on: the object this one starts on or in (the lid on its box, the pipette in its rack); a
             random layout carries it with that object.
+        round_about_z: True for objects whose shape is round about their z axis (a cup, a bottle): their spin
+            about it means nothing to a grasp (only the marker turns).
     """
 
     name: str
@@ -167,6 +169,7 @@ class ObjectDef:
     liquid: LiquidDef | None = None
     grasps: Mapping[str, SE3] = field(default_factory=lambda: MappingProxyType({}))
     rests_on: str | None = None
+    round_about_z: bool = False
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "grasps", MappingProxyType(dict(self.grasps)))

@@ -31,7 +31,8 @@ def paper_cup(marker_id: int, name: str = "cup") -> ObjectDef:
         "side_right": side_grasp(Side.RIGHT, CUP_RADIUS_M, 0.035),
         "top": top_grasp(CUP_HEIGHT_M, pitch_deg=20.0, drop_m=0.015),
     }
-    return ObjectDef(name, "paper cup", cup_geoms(), 0.010, 0.7, (cup_marker(marker_id),), grasps=grasps)
+    return ObjectDef(name, "paper cup", cup_geoms(), 0.010, 0.7, (cup_marker(marker_id),), grasps=grasps,
+                     round_about_z=True)
 
 
 def rest_pose(side: Side) -> SE3:

@@ -33,7 +33,8 @@ def _bottle() -> ObjectDef:
     m = marker(3, 0.03, facing_robot((-BOTTLE_RADIUS_M - 0.005, 0.0, 0.12), tilt_deg=10.0))
     liquid = LiquidDef(30, 0.008, 0.0015, BOTTLE_RADIUS_M - 0.001, 0.003)
     grasps = {"side_right": side_grasp(Side.RIGHT, BOTTLE_RADIUS_M, 0.085, roll_deg=45.0)}
-    return ObjectDef("bottle", "bottle with liquid", geoms, 0.03, 0.7, (m,), liquid=liquid, grasps=grasps)
+    return ObjectDef("bottle", "bottle with liquid", geoms, 0.03, 0.7, (m,), liquid=liquid, grasps=grasps,
+                     round_about_z=True)
 
 
 def definition() -> TaskDefinition:

@@ -3,7 +3,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from praxis_cli.geometry import SE3, SO3
-from praxis_cli.runtime.regrounding import mirror_skill, reground, relative_pose
+from praxis_cli.runtime.regrounding import align_spin, anchors, mirror_skill, reground, relative_pose
+from tests.runtime.fakes import task_skill
 from tests.skill_builder import build_skill
 
 vec = st.lists(st.floats(-1.0, 1.0), min_size=3, max_size=3)
@@ -32,3 +33,28 @@ def test_mirror_twice_is_identity_and_swaps_hands():
     for a, b in zip(twice.arms.right, skill.arms.right, strict=False):
         assert np.allclose(a.T_robot_ee.to_se3().as_matrix(), b.T_robot_ee.to_se3().as_matrix(), atol=1e-9)
         assert np.allclose(a.ik.positions_rad, b.ik.positions_rad) and a.ik.joint_names == b.ik.joint_names
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.lists(st.floats(-3, 3), min_size=3, max_size=3), st.floats(-np.pi, np.pi), st.floats(-0.3, 0.3))
+def test_align_spin_undoes_a_spin_and_keeps_the_axis(rpy, spin, tilt):
+    T_ref = SE3.from_rpy_xyz(tuple(rpy), (0.4, -0.1, 0.05))
+    spun = T_ref @ SE3.from_rpy_xyz((0.0, 0.0, spin), (0.0, 0.0, 0.0))
+    assert align_spin(spun, T_ref).distance_to(T_ref)[1] < 1e-9
+    tilted = spun @ SE3.from_rpy_xyz((tilt, 0.0, 0.0), (0.0, 0.0, 0.0))
+    out = align_spin(tilted, T_ref)
+    z = lambda T: T.rotation.as_matrix()[:, 2]  # noqa: E731
+    assert np.allclose(z(out), z(tilted)) and np.allclose(out.translation, tilted.translation)
+
+
+def test_a_cup_held_still_in_the_air_is_anchored_where_it_was_picked():
+    skill = task_skill("pour_water")
+    keyframes = list(skill.arms.left)
+    table_z = keyframes[0].object_poses["cup"].to_se3().translation[2]
+    lifted = 0
+    for kf, anchor in zip(keyframes, anchors(keyframes), strict=True):
+        if anchor.object != "cup":
+            continue
+        lifted += kf.object_poses["cup"].to_se3().translation[2] > table_z + 0.02
+        assert abs(keyframes[anchor.anchor_index].object_poses["cup"].to_se3().translation[2] - table_z) < 0.005
+    assert lifted >= 3  # lifted, waiting while the bottle is picked, meeting, pouring

@@ -28,6 +28,9 @@ def run(
     no_tactile: Annotated[bool, typer.Option("--no-tactile", help="Disable tactile grasp regulation.")] = False,
     no_calibration: Annotated[bool, typer.Option("--no-calibration", help="Skip posture calibration.")] = False,
     mirror: Annotated[bool, typer.Option("--mirror", help="Mirror the skills across the sagittal plane.")] = False,
+    retry_from: Annotated[
+        str, typer.Option(help="Recovery restarts from the failed step's first keyframe (step) or the skill's (skill).")
+    ] = "step",
     log: Annotated[Path | None, typer.Option("--log", help="Write the run log (MCAP) here.")] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print the result as JSON on stdout.")] = False,
 ) -> None:
@@ -35,7 +38,7 @@ def run(
     import numpy as np
 
     from praxis_cli import backends
-    from praxis_cli.runtime.config import RunConfig
+    from praxis_cli.runtime.config import RETRY_FROM, RunConfig
     from praxis_cli.runtime.interface import BackendOptions
     from praxis_cli.runtime.result import format_table
     from praxis_cli.runtime.session import PERCEPTION_NAMES, SessionOptions, run_skills, start_pose
@@ -49,7 +52,10 @@ def run(
             raise InvalidInputError(f"{path} is a {skill.task} skill, expected one for task {task_def.name}")
     layout = task_def.default_layout() if seed is None else random_layout(task_def, np.random.default_rng(seed))
     start = start_pose(start_distance, approach, seed or 0)
-    config = RunConfig(calibrate=not no_calibration, tactile=not no_tactile, mirror=mirror, navigate=start_distance > 0)
+    if retry_from not in RETRY_FROM:
+        raise InvalidInputError(f"retry-from is {retry_from!r}, expected one of {', '.join(RETRY_FROM)}")
+    config = RunConfig(calibrate=not no_calibration, tactile=not no_tactile, mirror=mirror,
+                       navigate=start_distance > 0, retry_from=retry_from)
     options = SessionOptions(perception=perception, log_path=log)
     if perception not in PERCEPTION_NAMES:
         raise InvalidInputError(f"perception is {perception!r}, expected one of {', '.join(PERCEPTION_NAMES)}")

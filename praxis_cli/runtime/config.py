@@ -10,6 +10,9 @@ from praxis_cli.runtime.navigation import StoppingRegion, VelocityConfig
 from praxis_cli.runtime.safety import SafetyConfig
 from praxis_cli.runtime.tactile import TactileConfig
 
+RETRY_FROM = ("step", "skill")
+"""The values of ``RunConfig.retry_from``."""
+
 
 @dataclass(frozen=True)
 class RunConfig:
@@ -21,6 +24,9 @@ class RunConfig:
         tactile: Tactile grasp regulation (``--no-tactile`` turns it off).
         mirror: Mirror every skill across the sagittal plane (``--mirror``).
         max_retries: Recovery restarts per skill (paper: 3).
+        retry_from: Where a restart begins: ``"step"``, the first keyframe of the failed step while every
+            hand closed going into it still holds its object (else the skill's first), or ``"skill"``, always
+            the skill's first keyframe as the paper does (``runtime/attempt.py``).
         max_uncertain: Extra observations on an uncertain verdict before advancing.
         max_nav_actions: Planner decisions before navigation gives up.
         nav_settle_s: Standing time after each navigation action before the next decision [s].
@@ -42,6 +48,7 @@ class RunConfig:
     tactile: bool = True
     mirror: bool = False
     max_retries: int = 3
+    retry_from: str = "step"
     max_uncertain: int = 3
     max_nav_actions: int = 40
     nav_settle_s: float = 0.2

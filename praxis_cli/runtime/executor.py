@@ -225,10 +225,13 @@ class Executor:
         outcome = best = runner.run(schedule, height)
         while outcome.failed_knot is not None and not outcome.abort and self.retries < self.config.max_retries:
             self.retries += 1
-            self._event("manipulation", f"retry {self.retries}: {outcome.reason}")
+            first = runner.restart_knot(schedule, outcome.failed_knot, self.config.retry_from)
+            runner.release(schedule, first, height)
             self.loop.perception.reset()
             self.loop.fresh_estimate()
-            outcome = runner.run(schedule, height)
+            self._event("manipulation", f"retry {self.retries} from keyframe {first} ({schedule.knots[first].step}): "
+                        f"{outcome.reason}", {"first_knot": first})
+            outcome = runner.run(schedule, height, first)
             best = outcome if outcome.completed_knots >= best.completed_knots else best
         self.tactile_engaged = len(runner.tactile_log)
         steps = schedule.steps()

@@ -11,13 +11,13 @@ advances, uncertain observes again, failure ends the attempt (the executor re-pe
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.runtime.approach import APPROACH_M, approach_poses, is_grasp_approach, joint_path, straight_samples
+from praxis_cli.runtime.attempt import AttemptOutcome, AttemptState, holds_intact, step_start
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, mapped_target
@@ -25,39 +25,12 @@ from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReadi
 from praxis_cli.runtime.loop import ControlLoop, arm_q
 from praxis_cli.runtime.regrounding import Anchor, align_spin, relative_pose
 from praxis_cli.runtime.safety import stale
-from praxis_cli.runtime.schedule import Schedule, interpolate_targets
+from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule, interpolate_targets
 from praxis_cli.runtime.tactile import TactileRegulator
 from praxis_cli.runtime.trajectory import JointLimits, plan_path
 from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier, VerifierQuery
 from praxis_cli.runtime.vias import TRANSIT_CLEARANCE_M, ViaPlanner
 from praxis_cli.schema import Keyframe
-
-
-@dataclass(frozen=True)
-class AttemptOutcome:
-    """How one pass over a schedule ended.
-
-    Attributes:
-        completed_knots: Knots reached and accepted.
-        failed_knot: Index of the knot that failed, or None when every knot passed.
-        reason: Why it failed (or "").
-        abort: True when the failure must stop the run (stale perception), not trigger a retry.
-    """
-
-    completed_knots: int
-    failed_knot: int | None
-    reason: str = ""
-    abort: bool = False
-
-
-@dataclass
-class _Attempt:
-    grounded: dict[tuple[Side, int], SE3] = field(default_factory=dict)
-    solved: dict[Side, dict[int, np.ndarray]] = field(default_factory=lambda: {s: {} for s in Side})
-    in_hand: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
-    """Side -> (object, measured ``T_ee_object``) of what that hand holds now (set after its closure)."""
-    knot_ee: dict[Side, SE3] = field(default_factory=dict)
-    """Side -> EE target of the knot being planned (for objects the other hand carries)."""
 
 
 class SkillRunner:
@@ -77,15 +50,52 @@ class SkillRunner:
         self.tactile_log: list[tuple[float, Side, bool, float]] = []
         self._feedforward: dict[Side, np.ndarray] = {}
         """The last demonstrated (unregulated) hand command per side; holds regulate around it."""
+        self.attempt = AttemptState()
+        """The state of the latest attempt."""
 
-    def run(self, schedule: Schedule, height_m: float) -> AttemptOutcome:
-        """One attempt from the first knot; the arms blend in from where they are."""
-        attempt = _Attempt()
+    def release(self, schedule: Schedule, first_knot: int, height_m: float) -> None:
+        """Before a restart at ``first_knot``: open the hands that will not hold anything there and lift them.
+
+        A hand still closed on an object it failed to carry would re-ground its next grasp on that object in
+        the air. It lets go where it is and rises ``RELEASE_LIFT_M`` clear, so the object settles and is
+        perceived again.
+        """
+        st = self.loop.state
+        sides = [s for s in Side if float(st.hands.get(s, np.zeros(6)).sum()) >= CLOSED_SUM / 2
+                 and not (first_knot > 0 and schedule.hand_closed_after(s, first_knot - 1))]
+        if not sides:
+            return
+        self.loop.log.event(self.loop.t_s, "manipulation", f"releasing {', '.join(map(str, sides))} before the restart")
+        arms = {s: st.arm[s].copy() for s in Side}
+        self._move(arms, {s: np.zeros(6) for s in sides}, {}, RELEASE_S, height_m)
+        for s in sides:
+            self.attempt.in_hand.pop(s, None)
+            lifted = self.vias.above(s, arms[s], RELEASE_LIFT_M)
+            arms[s] = lifted if lifted is not None else arms[s]
+        self._move(arms, {}, {}, RELEASE_S, height_m)
+
+    def restart_knot(self, schedule: Schedule, failed_knot: int, retry_from: str) -> int:
+        """Where a recovery after a failure at ``failed_knot`` restarts (``attempt.py``)."""
+        first = step_start(schedule, failed_knot) if retry_from == "step" else 0
+        if first == 0:
+            return 0
+        estimate = self.loop.fresh_estimate(0.5)
+        T_ee = {s: self.kin.forward(arm_q(self.loop.obs, s), str(s)) for s in Side}
+        return first if holds_intact(self.attempt, schedule, first, T_ee, dict(estimate.poses)) else 0
+
+    def run(self, schedule: Schedule, height_m: float, first_knot: int = 0) -> AttemptOutcome:
+        """One attempt from ``first_knot``; the arms blend in from where they are.
+
+        From a later knot (a step restart, ``attempt.py``) the holds of the hands still closed carry over.
+        """
+        attempt = self.attempt = self.attempt.resumed(schedule, first_knot) if first_knot else AttemptState()
         start = {s: self.loop.state.arm[s].copy() for s in Side}
-        for reg in self.regulators.values():
-            reg.reset()
-        prev_t = schedule.knots[0].t_s if schedule.knots else 0.0
-        for k, knot in enumerate(schedule.knots):
+        for side, reg in self.regulators.items():
+            if side not in attempt.in_hand:
+                reg.reset()
+        prev_t = schedule.knots[first_knot].t_s if schedule.knots else 0.0
+        for k in range(first_knot, len(schedule.knots)):
+            knot = schedule.knots[k]
             targets, why = self._targets(schedule, k, attempt, start)
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
@@ -109,7 +119,7 @@ class SkillRunner:
         return AttemptOutcome(len(schedule.knots), None)
 
     # --- targets -------------------------------------------------------------------------------------
-    def _targets(self, schedule: Schedule, k: int, attempt: _Attempt, start: dict[Side, np.ndarray]):  # noqa: ANN202
+    def _targets(self, schedule: Schedule, k: int, attempt: AttemptState, start: dict[Side, np.ndarray]):  # noqa: ANN202
         out: dict[Side, np.ndarray] = {}
         attempt.knot_ee = {}
         for side in sorted(Side, key=lambda s: s not in attempt.in_hand):
@@ -129,7 +139,7 @@ class SkillRunner:
             attempt.knot_ee[side] = self.kin.forward(out[side], str(side))
         return out, ""
 
-    def _solve(self, schedule: Schedule, side: Side, i: int, attempt: _Attempt, store: bool) -> str:
+    def _solve(self, schedule: Schedule, side: Side, i: int, attempt: AttemptState, store: bool) -> str:
         """Re-ground keyframe i of ``side`` and solve its IK; returns a failure reason or ""."""
         if not store and i in attempt.solved[side]:
             return ""
@@ -161,7 +171,7 @@ class SkillRunner:
         attempt.solved[side][i] = np.array(result.q)
         return ""
 
-    def _reference_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: _Attempt,
+    def _reference_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
                         store: bool, schedule: Schedule) -> SE3 | None:
         """The pose a keyframe is re-grounded on.
 
@@ -174,7 +184,7 @@ class SkillRunner:
             return attempt.knot_ee[other] @ held[1]
         return self._object_pose(side, name, anchor_index, i, attempt, store, schedule)
 
-    def _object_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: _Attempt,
+    def _object_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
                      store: bool, schedule: Schedule) -> SE3 | None:
         if anchor_index != i and (side, anchor_index) in attempt.grounded:
             return attempt.grounded[(side, anchor_index)]
@@ -217,7 +227,7 @@ class SkillRunner:
         vias = {s: self.vias.entry(s, self.loop.state.arm[s], q) for s, q in targets.items()}
         return {s: (v,) for s, v in vias.items() if v is not None}
 
-    def _use_robot_pregrasps(self, schedule: Schedule, k: int, attempt: _Attempt,
+    def _use_robot_pregrasps(self, schedule: Schedule, k: int, attempt: AttemptState,
                              targets: dict[Side, np.ndarray], motors: dict[Side, np.ndarray]) -> None:
         """Replace a demonstrated pre-grasp (the keyframe before a grasp approach) by the robot's own one.
 
@@ -250,7 +260,7 @@ class SkillRunner:
         first = clear.index(True) if True in clear else 0
         return [poses[first]] + [T for j, T in enumerate(poses) if j != first]
 
-    def _transit_vias(self, schedule: Schedule, k: int, attempt: _Attempt, targets: dict[Side, np.ndarray],
+    def _transit_vias(self, schedule: Schedule, k: int, attempt: AttemptState, targets: dict[Side, np.ndarray],
                       motors: dict[Side, np.ndarray]) -> dict[Side, tuple[np.ndarray, ...]]:
         """Vias over the target for the empty hands whose segment to knot ``k`` passes an object (``vias.py``)."""
         objects = self._obstacle_poses()
@@ -304,7 +314,7 @@ class SkillRunner:
         return out
 
     # --- verification --------------------------------------------------------------------------------
-    def _verify(self, schedule: Schedule, k: int, attempt: _Attempt, closed: dict[Side, bool],
+    def _verify(self, schedule: Schedule, k: int, attempt: AttemptState, closed: dict[Side, bool],
                 height_m: float) -> Decision:
         decision = Decision(Verdict.SUCCESS, "")
         for _ in range(1 + self.config.max_uncertain):
@@ -316,7 +326,7 @@ class SkillRunner:
         reason = f"advanced after {self.config.max_uncertain} uncertain checks: {decision.reason}"
         return Decision(Verdict.SUCCESS, reason)
 
-    def _update_holds(self, schedule: Schedule, k: int, attempt: _Attempt) -> None:
+    def _update_holds(self, schedule: Schedule, k: int, attempt: AttemptState) -> None:
         """Measure what a hand that just closed holds (``T_ee_object`` now); forget it when the hand opens."""
         for side in schedule.sides:
             if not schedule.hand_closed_after(side, k):
@@ -359,7 +369,7 @@ class SkillRunner:
             ff = {s: self._feedforward.get(s, st.hands[s]) for s in st.hands}
             self.loop.step(None, self._hands(ff, closed), BaseCommand(0, 0, 0, height_m))
 
-    def _query(self, schedule: Schedule, k: int, attempt: _Attempt, estimate) -> VerifierQuery:  # noqa: ANN001
+    def _query(self, schedule: Schedule, k: int, attempt: AttemptState, estimate) -> VerifierQuery:  # noqa: ANN001
         obs = self.loop.obs
         T_ee = {s: self.kin.forward(arm_q(obs, s), str(s)) for s in Side}
         self.loop.log.ee(obs.t_s, T_ee)
@@ -426,6 +436,10 @@ def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]
     return rows
 
 
+RELEASE_S = 0.6
+"""Duration of the opening, and of the lift, of a hand released before a restart [s]."""
+RELEASE_LIFT_M = 0.08
+"""How far a released hand rises before a restart [m]."""
 PREGRASP_BACKOFFS_M = (APPROACH_M, APPROACH_M + 0.03, APPROACH_M + 0.06)
 """Distances back along the palm normal from a grasp at which the robot's pre-grasp may be [m]."""
 AWAY_M = 0.15
@@ -461,4 +475,4 @@ def _previous(solved: dict[int, np.ndarray], i: int) -> np.ndarray | None:
     return solved[max(earlier)] if earlier else None
 
 
-__all__ = ["AttemptOutcome", "SkillRunner"]
+__all__ = ["SkillRunner"]

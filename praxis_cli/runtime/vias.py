@@ -82,7 +82,8 @@ class ViaPlanner:
             if qv is None:
                 continue
             routes = [(qv,)]
-            rise = float(self.kin.forward(qv, str(side)).translation[2] - self.kin.forward(q0, str(side)).translation[2])
+            z_via, z_now = (self.kin.forward(q, str(side)).translation[2] for q in (qv, q0))
+            rise = float(z_via - z_now)
             qu = self.above(side, q0, rise) if rise > FAR_M else None
             if qu is not None:
                 routes.append((qu, qv))
@@ -94,7 +95,7 @@ class ViaPlanner:
     def _route_clearance(self, side: Side, postures: tuple[np.ndarray, ...], objects: Objects, aux: float) -> float:
         """Least clearance [m] of the open hand along the joint-space legs between consecutive ``postures``."""
         return min(segment_clearance(self.kin, str(side), a, b, objects, thumb_aux_units=aux)[0]
-                   for a, b in zip(postures[:-1], postures[1:]))
+                   for a, b in zip(postures[:-1], postures[1:], strict=True))
 
 
 __all__ = ["ENTRY_LIFT_M", "FAR_M", "TRANSIT_CLEARANCE_M", "TRANSIT_LIFTS_M", "ViaPlanner"]

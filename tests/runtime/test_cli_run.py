@@ -9,6 +9,8 @@ def test_exit_codes(tmp_path, capsys):
     assert main(["run", str(tmp_path / "missing.json"), "--backend", "fake"]) == 3
     assert main(["run", str(path), "--backend", "nope"]) == 3
     assert main(["run", str(path), "--backend", "fake", "--approach", "sideways"]) == 3
+    assert main(["run", str(path), "--backend", "fake", "--retry-from", "keyframe"]) == 3
+    assert "expected one of step, skill" in capsys.readouterr().err
     code = main(["run", str(path), "--backend", "fake", "--start-distance", "0", "--json"])
     assert code in (0, 6)
     assert '"steps"' in capsys.readouterr().out

@@ -1,0 +1,92 @@
+"""What one pass over a skill's schedule knows, and where a recovery restarts it.
+
+The paper's recovery restarts a failed skill from its first keyframe. Restarted that way, a hand still
+holding what an earlier step picked opens at the first knot and drops it (Pour Water's cup fell each time the
+bottle grasp failed). With ``RunConfig.retry_from == "step"`` the restart goes back to the first knot of the
+failed step instead, provided every hand closed going into that step still holds its object; otherwise to the
+skill's first knot, as the paper does.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from praxis_cli.geometry import SE3, Side
+from praxis_cli.runtime.schedule import Schedule
+
+HOLD_TOLERANCE_M = 0.05
+"""A held object farther than this from where its measured grasp puts it is no longer held [m]."""
+
+
+@dataclass(frozen=True)
+class AttemptOutcome:
+    """How one pass over a schedule ended.
+
+    Attributes:
+        completed_knots: Knots reached and accepted (counted from the schedule's first knot).
+        failed_knot: Index of the knot that failed, or None when every knot passed.
+        reason: Why it failed (or "").
+        abort: True when the failure must stop the run (stale perception), not trigger a retry.
+    """
+
+    completed_knots: int
+    failed_knot: int | None
+    reason: str = ""
+    abort: bool = False
+
+
+@dataclass
+class AttemptState:
+    """Targets and holds of the pass under way.
+
+    Attributes:
+        grounded: (side, keyframe index) -> the object pose that keyframe was re-grounded on.
+        solved: Side -> keyframe index -> its IK solution (7,) [rad].
+        in_hand: Side -> (object, measured ``T_ee_object``) of what that hand holds now (set after its closure).
+        knot_ee: Side -> EE target of the knot being planned (for objects the other hand carries).
+    """
+
+    grounded: dict[tuple[Side, int], SE3] = field(default_factory=dict)
+    solved: dict[Side, dict[int, np.ndarray]] = field(default_factory=lambda: {s: {} for s in Side})
+    in_hand: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
+    knot_ee: dict[Side, SE3] = field(default_factory=dict)
+
+    def resumed(self, schedule: Schedule, knot: int) -> AttemptState:
+        """The state to restart at ``knot`` with: holds of hands closed going into it, targets from before it."""
+        t = schedule.knots[knot].t_s
+        before = {s: {i for i, kf in enumerate(schedule.keyframes[s]) if kf.t_s < t} for s in Side}
+        holding = {s for s in Side if knot > 0 and schedule.hand_closed_after(s, knot - 1)}
+        return AttemptState(
+            grounded={key: T for key, T in self.grounded.items() if key[1] in before[key[0]]},
+            solved={s: {i: q for i, q in self.solved[s].items() if i in before[s]} for s in Side},
+            in_hand={s: h for s, h in self.in_hand.items() if s in holding},
+        )
+
+
+def step_start(schedule: Schedule, knot: int) -> int:
+    """The first knot of the step that ``knot`` belongs to."""
+    step = schedule.knots[knot].step
+    j = knot
+    while j > 0 and schedule.knots[j - 1].step == step:
+        j -= 1
+    return j
+
+
+def holds_intact(state: AttemptState, schedule: Schedule, knot: int, T_robot_ee: dict[Side, SE3],
+                 estimate: dict[str, SE3]) -> bool:
+    """Whether every hand closed going into ``knot`` still holds its object where its grasp put it."""
+    for side in Side:
+        if knot == 0 or not schedule.hand_closed_after(side, knot - 1):
+            continue
+        held = state.in_hand.get(side)
+        if held is None or held[0] not in estimate:
+            return False
+        expected = (T_robot_ee[side] @ held[1]).translation
+        if float(np.linalg.norm(estimate[held[0]].translation - expected)) > HOLD_TOLERANCE_M:
+            return False
+    return True
+
+
+__all__ = ["HOLD_TOLERANCE_M", "AttemptOutcome", "AttemptState", "holds_intact", "step_start"]

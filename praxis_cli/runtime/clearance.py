@@ -121,6 +121,16 @@ def hand_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBound
     return best, name
 
 
+PALM_CENTRE_EE = np.array([0.045, 0.0, 0.0])
+"""The palm centre in ``{side}_ee`` [m] (4.5 cm along the fingers)."""
+
+
+def palm_distance(T_robot_ee: SE3, T_robot_object: SE3, bounds: ObjectBounds) -> float:
+    """Distance [m] of the palm centre from the object's bounding cylinder (negative inside)."""
+    point = (T_robot_object.inverse() @ T_robot_ee) @ PALM_CENTRE_EE
+    return float(_distance(np.asarray(point, float).reshape(1, 3), bounds)[0])
+
+
 def segment_clearance(kin: ArmKinematics, side: str, q_from: np.ndarray, q_to: np.ndarray,
                       objects: Mapping[str, tuple[SE3, ObjectBounds]], samples: int = 10,
                       thumb_aux_units: float = 0.0) -> tuple[float, str]:
@@ -134,5 +144,5 @@ def segment_clearance(kin: ArmKinematics, side: str, q_from: np.ndarray, q_to: n
     return best, name
 
 
-__all__ = ["HAND_POINTS_EE", "HAND_POINT_RADIUS_M", "ObjectBounds", "hand_clearance", "object_bounds",
-           "segment_clearance", "thumb_points"]
+__all__ = ["HAND_POINTS_EE", "HAND_POINT_RADIUS_M", "PALM_CENTRE_EE", "ObjectBounds", "hand_clearance",
+           "object_bounds", "palm_distance", "segment_clearance", "thumb_points"]

@@ -18,7 +18,7 @@ from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.runtime.approach import APPROACH_M, approach_poses, is_grasp_approach, joint_path, straight_samples
 from praxis_cli.runtime.attempt import AttemptOutcome, AttemptState, holds_intact, step_start
-from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
+from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance, palm_distance
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, mapped_target
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
@@ -338,7 +338,11 @@ class SkillRunner:
             estimate = self.loop.fresh_estimate(0.5)
             if name is not None and kf is not None and name in estimate.poses:
                 T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
-                attempt.in_hand[side] = (name, T_ee.inverse() @ self._unspun(name, estimate.poses[name], kf))
+                T_object = self._unspun(name, estimate.poses[name], kf)
+                bounds = self.obstacles.get(name)
+                if bounds is not None and palm_distance(T_ee, T_object, bounds) > HOLD_REACH_M:
+                    continue  # a hand curled away from the object (a person's relaxed hand) holds nothing
+                attempt.in_hand[side] = (name, T_ee.inverse() @ T_object)
                 self.loop.log.event(self.loop.t_s, "manipulation", f"{side} hand holds {name}",
                                     {"T_ee_object_xyz": list(attempt.in_hand[side][1].translation)})
 
@@ -436,6 +440,8 @@ def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]
     return rows
 
 
+HOLD_REACH_M = 0.06
+"""A closed hand whose palm centre is farther than this from an object's bounds does not hold it [m]."""
 RELEASE_S = 0.6
 """Duration of the opening, and of the lift, of a hand released before a restart [s]."""
 RELEASE_LIFT_M = 0.08

@@ -5,7 +5,15 @@ import pytest
 
 from praxis_cli.geometry import SE3
 from praxis_cli.kinematics import ArmKinematics
-from praxis_cli.runtime.clearance import HAND_POINT_RADIUS_M, hand_clearance, object_bounds, segment_clearance
+from praxis_cli.runtime.clearance import (
+    HAND_POINT_RADIUS_M,
+    PALM_CENTRE_EE,
+    ObjectBounds,
+    hand_clearance,
+    object_bounds,
+    palm_distance,
+    segment_clearance,
+)
 from praxis_cli.tasks import get_task
 
 
@@ -35,3 +43,13 @@ def test_a_hand_inside_the_cup_has_negative_clearance_and_segments_take_the_wors
     assert hand_clearance(T, inside)[0] < 0.0
     far = {"cup": (SE3.from_translation(T.translation + (0.0, 0.0, 1.0)), cup)}
     assert segment_clearance(kin, "right", q_out, q_out, far)[0] > 0.5
+
+
+def test_palm_distance_is_zero_on_the_cylinder_and_grows_outside():
+    bounds = ObjectBounds(0.03, 0.0, 0.2, True)
+    T_object = SE3.from_translation((0.4, 0.0, 0.0))
+    palm_on_surface = SE3.from_translation((0.4 - 0.03 - PALM_CENTRE_EE[0], 0.0, 0.1))
+    assert abs(palm_distance(palm_on_surface, T_object, bounds)) < 1e-9
+    away = SE3.from_translation((0.0, 0.0, 0.15)) @ palm_on_surface
+    assert abs(palm_distance(away, T_object, bounds) - 0.05) < 1e-9  # 5 cm above the top
+    assert palm_distance(SE3.from_translation((0.4 - PALM_CENTRE_EE[0], 0.0, 0.1)), T_object, bounds) < 0

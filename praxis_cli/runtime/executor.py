@@ -209,7 +209,7 @@ class Executor:
             feature = calibration_feature(demo_object_positions(skills[0]))
             shift = (cfg.x_ref_m - feature.x, cfg.y_ref_m - feature.y)
             choice = reach_drop(skills[0], self.kin, self.config.ik, shift, wrap_shift_m=self.config.wrap_shift_m,
-                                wrap_clearance_m=self.config.wrap_clearance_m)
+                                wrap_clearance_m=self.config.wrap_clearance_m, objects=self.obstacles)
             drop = choice.drop_m
             self._event("calibration", f"pelvis {100 * drop:.0f} cm below the demonstrated height: {choice.reached}/"
                         f"{choice.total} anchored keyframes reachable ({choice.reached_at_zero} without)",

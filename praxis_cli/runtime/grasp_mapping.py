@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from praxis_cli.geometry import SE3, Side
+from praxis_cli.geometry import SE3, SO3, Side
 from praxis_cli.runtime.approach import SAME_POSE_M, is_grasp_approach
+from praxis_cli.runtime.clearance import HAND_POINT_RADIUS_M, HAND_POINTS_EE, PALM_CENTRE_EE, ObjectBounds
 from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule
 from praxis_cli.schema import Keyframe
 
@@ -58,17 +59,80 @@ def grasp_episode(keyframes: list[Keyframe], i: int) -> int | None:
     return None
 
 
-def mapped_target(T_demo: SE3, keyframes: list[Keyframe], i: int, shift_m: float, clearance_m: float = 0.0) -> SE3:
+def mapped_target(T_demo: SE3, keyframes: list[Keyframe], i: int, shift_m: float, clearance_m: float = 0.0,
+                  round_object: tuple[SE3, ObjectBounds] | None = None) -> SE3:
     """``T_demo`` of keyframe ``i``, mapped for the Revo2 if it belongs to a wrap episode.
 
     Moved ``shift_m`` [m] back along its x and ``clearance_m`` [m] back along its z (off the object: the Revo2
     palm face is 1.3 cm out of the EE frame where a human palm surface lies 1.2 cm from the wrist frame, so the
-    demonstrated pose presses the palm into a cup).
+    demonstrated pose presses the palm into a cup). ``round_object``: the wrapped object's pose and bounds, for
+    :func:`unrolled`.
     """
     closing = grasp_episode(keyframes, i)
     if closing is None or not is_wrap(keyframes[closing].motor_commands):
         return T_demo
-    return T_demo @ SE3.from_translation((-shift_m, 0.0, -clearance_m))
+    T = T_demo @ SE3.from_translation((-shift_m, 0.0, -clearance_m))
+    if round_object is None or not round_object[1].round_about_z:
+        return T
+    return unrolled(T, *round_object)
+
+
+UNROLL_STEPS_DEG = tuple(d for a in range(5, 65, 5) for d in (a, -a))
+"""Rolls about the fingers' direction tried, in order, by :func:`unrolled` [deg]."""
+
+
+def unrolled(T_robot_ee: SE3, T_robot_object: SE3, bounds: ObjectBounds) -> SE3:
+    """A wrap of a round object rolled about the fingers' direction until the open hand clears the object.
+
+    A person's palm tilted over a cylinder (45 deg, the back of the hand toward the head camera) fits; the flat
+    8.6 x 7.8 cm Revo2 palm tilted the same way cuts into a tall cylinder above the grasp with its inner edge
+    (Pour Water's 20 cm bottle was pushed over on the way in) while it clears a short cup. The pose turns
+    about the line along its own x through the object's axis (the palm keeps its distance from the axis) by
+    the smallest of ``UNROLL_STEPS_DEG`` at which the open hand's points clear the object's cylinder and stay
+    above its base; unchanged when it already does or none does.
+    """
+    if _open_hand_clear(T_robot_ee, T_robot_object, bounds):
+        return T_robot_ee
+    x = T_robot_ee.rotation.as_matrix()[:, 0]
+    axis_point = _axis_point(T_robot_ee, T_robot_object)
+    for deg in UNROLL_STEPS_DEG:
+        turn = SO3.exp(np.deg2rad(deg) * x)
+        R = turn.as_matrix()
+        T = SE3.from_rotation_translation(turn @ T_robot_ee.rotation,
+                                          axis_point + R @ (T_robot_ee.translation - axis_point))
+        if _open_hand_clear(T, T_robot_object, bounds):
+            return T
+    return T_robot_ee
+
+
+def _axis_point(T_robot_ee: SE3, T_robot_object: SE3) -> np.ndarray:
+    """The point of the object's z axis nearest the palm normal through the palm centre (robot frame) [m].
+
+    Where the palm presses toward the axis: a turn about the fingers' direction through it keeps the palm's
+    distance from the axis. (The palm centre's own nearest axis point would not, for a tilted palm.)
+    """
+    palm, n = T_robot_ee @ PALM_CENTRE_EE, T_robot_ee.rotation.as_matrix()[:, 2]
+    a, o = T_robot_object.rotation.as_matrix()[:, 2], T_robot_object.translation
+    b, w = float(a @ n), o - palm
+    if 1.0 - b * b < 1e-6:  # the palm faces along the axis (a top grasp)
+        return o + a * float(np.dot(palm - o, a))
+    t = (b * float(n @ w) - float(a @ w)) / (1.0 - b * b)
+    return o + t * a
+
+
+def _open_hand_clear(T_robot_ee: SE3, T_robot_object: SE3, bounds: ObjectBounds) -> bool:
+    """Whether the open hand's points (palm and straight fingers) are outside the cylinder and above its base.
+
+    The points must lie outside the cylinder itself (a finger's padding may graze a cup's rim) and their
+    padding above the base plane.
+    """
+    points = HAND_POINTS_EE @ T_robot_ee.rotation.as_matrix().T + T_robot_ee.translation
+    inv = T_robot_object.inverse()
+    local = points @ inv.rotation.as_matrix().T + inv.translation
+    radial = np.hypot(local[:, 0], local[:, 1]) - bounds.radius_m
+    above = local[:, 2] - bounds.z_min_m
+    return bool(np.all((radial >= 0.0) | (local[:, 2] > bounds.z_max_m + HAND_POINT_RADIUS_M))
+                and np.all(above >= HAND_POINT_RADIUS_M))
 
 
 THUMB_OPPOSITION_UNITS = 1000
@@ -131,4 +195,5 @@ __all__ = [
     "in_grasp",
     "is_wrap",
     "mapped_target",
+    "unrolled",
 ]

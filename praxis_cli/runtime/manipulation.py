@@ -149,8 +149,10 @@ class SkillRunner:
             T_object = self._reference_pose(side, anchor.object, anchor.anchor_index, i, attempt, store, schedule)
             if T_object is None:
                 return f"stale perception: {anchor.object} not seen for {self.config.safety.stale_perception_s} s"
+            bounds = self.obstacles.get(anchor.object)
             T_wrist = mapped_target(T_object @ anchor.T_object_ee, schedule.keyframes[side], i,
-                                    self.config.wrap_shift_m, self.config.wrap_clearance_m)
+                                    self.config.wrap_shift_m, self.config.wrap_clearance_m,
+                                    None if bounds is None else (T_object, bounds))
             candidates = [_through_held_object(kf, anchor, T_object, attempt.in_hand.get(side), T_wrist), T_wrist]
             if _away_from(anchor, side not in attempt.in_hand):
                 candidates.append(T_target)  # a waiting pose: as demonstrated when the re-grounded one is out of reach

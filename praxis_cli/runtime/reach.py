@@ -12,13 +12,14 @@ calibration will put them (the feature at (x_ref, y_ref)), so the check sees the
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics, IKOptions
+from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.grasp_mapping import mapped_target
 from praxis_cli.schema import Skill
 
@@ -40,13 +41,19 @@ class ReachChoice:
     reached_at_zero: int
 
 
-def _anchored(skill: Skill, wrap_shift_m: float, wrap_clearance_m: float) -> list[tuple[Side, SE3]]:
+def _anchored(skill: Skill, wrap_shift_m: float, wrap_clearance_m: float,
+              objects: Mapping[str, ObjectBounds]) -> list[tuple[Side, SE3]]:
     """Each object-anchored keyframe's EE target as the runner will solve it (wrap grasps mapped)."""
     out = []
     for side, kfs in ((Side.LEFT, list(skill.arms.left)), (Side.RIGHT, list(skill.arms.right))):
         for i, kf in enumerate(kfs):
-            if kf.reference_object is not None and kf.T_object_ee is not None:
-                out.append((side, mapped_target(kf.T_robot_ee.to_se3(), kfs, i, wrap_shift_m, wrap_clearance_m)))
+            name = kf.reference_object
+            if name is None or kf.T_object_ee is None:
+                continue
+            T_object = kf.T_robot_ee.to_se3() @ kf.T_object_ee.to_se3().inverse()
+            round_object = (T_object, objects[name]) if name in objects else None
+            T = mapped_target(kf.T_robot_ee.to_se3(), kfs, i, wrap_shift_m, wrap_clearance_m, round_object)
+            out.append((side, T))
     return out
 
 
@@ -72,6 +79,7 @@ def reach_drop(
     margin_m: float = 0.04,
     wrap_shift_m: float = 0.0,
     wrap_clearance_m: float = 0.0,
+    objects: Mapping[str, ObjectBounds] | None = None,
 ) -> ReachChoice:
     """The smallest pelvis drop at which every object-anchored keyframe is reachable (see the module docstring).
 
@@ -86,8 +94,9 @@ def reach_drop(
             at the edge of the workspace where the wrist runs into its limits [m].
         wrap_shift_m: The run's grasp mapping along the EE x (``grasp_mapping.mapped_target``) [m].
         wrap_clearance_m: ... and along its z [m].
+        objects: Object name -> bounds, for the runner's unrolling of wraps of round objects.
     """
-    keyframes = _anchored(skill, wrap_shift_m, wrap_clearance_m)
+    keyframes = _anchored(skill, wrap_shift_m, wrap_clearance_m, objects or {})
     dx, dy = (float(v) for v in planar_shift_m)
     drops = np.arange(0.0, max_drop_m + 1e-9, step_m)
     best: tuple[int, float] | None = None

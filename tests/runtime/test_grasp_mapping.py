@@ -3,13 +3,19 @@
 import numpy as np
 import pytest
 
+from praxis_cli.geometry import SE3
+from praxis_cli.runtime.clearance import PALM_CENTRE_EE, object_bounds
 from praxis_cli.runtime.grasp_mapping import (
     THUMB_OPPOSITION_UNITS,
+    _axis_point,
+    _open_hand_clear,
     grasp_episode,
     grasp_feedforward,
     is_wrap,
     mapped_target,
+    unrolled,
 )
+from praxis_cli.tasks import get_task
 from tests.runtime.fakes import task_skill
 
 
@@ -43,3 +49,26 @@ def test_a_grasping_hand_opens_its_fingers_and_opposes_its_thumb_until_it_closes
     closed = np.array([508, 667, 681, 681, 681, 681])
     assert grasp_feedforward(closed, in_grasp=True).tolist() == [508, THUMB_OPPOSITION_UNITS, 681, 681, 681, 681]
     assert grasp_feedforward(closed, in_grasp=False)[1] == THUMB_OPPOSITION_UNITS  # a held grasp keeps it
+
+
+def _mapped_side_grasp(task_name: str, obj: str, grasp: str):  # noqa: ANN202
+    task = get_task(task_name)
+    T_object = task.default_layout()[obj]
+    T = T_object @ task.object(obj).grasp(grasp) @ SE3.from_translation((-0.04, 0.0, -0.02))
+    return T, T_object, object_bounds(task)[obj]
+
+
+def test_a_tilted_palm_over_the_tall_bottle_is_rolled_until_the_hand_clears_it():
+    T, T_bottle, bounds = _mapped_side_grasp("pour_water", "bottle", "side_right")
+    assert not _open_hand_clear(T, T_bottle, bounds)  # the 45 deg palm cuts into the bottle above the grasp
+    U = unrolled(T, T_bottle, bounds)
+    assert _open_hand_clear(U, T_bottle, bounds) and 0.0 < np.rad2deg(T.rotation.angle_to(U.rotation)) <= 45.0
+    assert np.allclose(U.rotation.as_matrix()[:, 0], T.rotation.as_matrix()[:, 0])  # fingers still point forward
+    c = _axis_point(T, T_bottle)
+    palm = lambda P: P @ PALM_CENTRE_EE  # noqa: E731
+    assert np.linalg.norm(palm(U) - c) == pytest.approx(np.linalg.norm(palm(T) - c))
+
+
+def test_a_cup_wrap_that_clears_stays_as_mapped():
+    T, T_cup, bounds = _mapped_side_grasp("pour_water", "cup", "side_left")
+    assert unrolled(T, T_cup, bounds) is T

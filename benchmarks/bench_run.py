@@ -1,7 +1,7 @@
 """Step-wise success over randomised layouts, Avg. Len., real-time factor and per-tick compute of `praxis run`.
 
 Usage: python benchmarks/bench_run.py SKILL.json --task hand_over [--trials 3] [--backend sim]
-       [--start-distance 3] [--approach straight] [--perception oracle]
+       [--start-distance 3] [--approach straight] [--perception oracle] [--set FIELD=VALUE ...]
        python benchmarks/bench_run.py scripted --task hand_over ...
 
 ``scripted`` runs the task's own scripted demonstration at its default layout as the skill (its wrist
@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -37,7 +38,10 @@ def main() -> None:
     p.add_argument("--start-distance", type=float, default=3.0)
     p.add_argument("--approach", default="straight")
     p.add_argument("--perception", default="oracle")
+    p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                   help="override a numeric RunConfig field, e.g. --set wrap_clearance_m=0.01")
     a = p.parse_args()
+    overrides = {k: type(getattr(RunConfig(), k))(v) for k, v in (item.split("=", 1) for item in a.set)}
     task = get_task(a.task)
     skill = task_skill(a.task) if a.skill == "scripted" else load_skill(a.skill)
     rng, layout, results = np.random.default_rng(0), None, []
@@ -47,7 +51,8 @@ def main() -> None:
                                  camera=a.perception == "camera")
         backend = backends.make_backend(a.backend, task, layout, options)
         with backend:
-            results.append(run_skills(backend, task, [skill], RunConfig(navigate=a.start_distance > 0),
+            config = replace(RunConfig(navigate=a.start_distance > 0), **overrides)
+            results.append(run_skills(backend, task, [skill], config,
                                       SessionOptions(perception=a.perception)))
     print(format_table(results))
     sim, wall = sum(r.sim_time_s for r in results), sum(r.wall_time_s for r in results)

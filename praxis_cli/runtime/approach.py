@@ -61,6 +61,23 @@ def approach_poses(T_from: SE3, T_grasp: SE3, approach_m: float = APPROACH_M, st
     return out
 
 
+CARRY_STEP_M = 0.02
+"""Spacing of the IK samples of a carrying hand's move [m]."""
+CARRY_STEP_RAD = 0.1
+"""... and their largest turn [rad]."""
+
+
+def carry_poses(T_from: SE3, T_to: SE3, step_m: float = CARRY_STEP_M, step_rad: float = CARRY_STEP_RAD) -> list[SE3]:
+    """EE poses from ``T_from`` (excluded) to ``T_to`` on the straight line, the rotation slerped.
+
+    A joint-space segment between two IK solutions of an upright held bottle passes through other hand
+    orientations (the redundant arm's wrist turned 1 rad on the way): the bottle tipped 14 deg and fell out.
+    """
+    shift, turn = T_from.distance_to(T_to)
+    n = max(1, math.ceil(shift / step_m), math.ceil(turn / step_rad))
+    return [interpolate(T_from, T_to, j / n) for j in range(1, n + 1)]
+
+
 def straight_samples(approach_m: float = APPROACH_M, step_m: float = STEP_M) -> int:
     """How many of :func:`approach_poses`' poses lie on the straight part (the last ones)."""
     return max(1, math.ceil(approach_m / step_m))

@@ -18,6 +18,8 @@ from praxis_cli.runtime.schedule import Schedule
 
 HOLD_TOLERANCE_M = 0.05
 """A held object farther than this from where its measured grasp puts it is no longer held [m]."""
+HOLD_TILT_RAD = float(np.deg2rad(30.0))
+"""... or with its z axis turned more than this from there (the verifier's failure bound on a carry) [rad]."""
 
 
 @dataclass(frozen=True)
@@ -76,17 +78,20 @@ def step_start(schedule: Schedule, knot: int) -> int:
 
 def holds_intact(state: AttemptState, schedule: Schedule, knot: int, T_robot_ee: dict[Side, SE3],
                  estimate: dict[str, SE3]) -> bool:
-    """Whether every hand closed going into ``knot`` still holds its object where its grasp put it."""
+    """Whether every hand closed going into ``knot`` still holds its object where its grasp put it, upright."""
     for side in Side:
         if knot == 0 or not schedule.hand_closed_after(side, knot - 1):
             continue
         held = state.in_hand.get(side)
         if held is None or held[0] not in estimate:
             return False
-        expected = (T_robot_ee[side] @ held[1]).translation
-        if float(np.linalg.norm(estimate[held[0]].translation - expected)) > HOLD_TOLERANCE_M:
+        expected, now = T_robot_ee[side] @ held[1], estimate[held[0]]
+        if float(np.linalg.norm(now.translation - expected.translation)) > HOLD_TOLERANCE_M:
+            return False
+        z_expected, z_now = expected.rotation.as_matrix()[:, 2], now.rotation.as_matrix()[:, 2]
+        if float(np.arccos(np.clip(z_expected @ z_now, -1.0, 1.0))) > HOLD_TILT_RAD:
             return False
     return True
 
 
-__all__ = ["HOLD_TOLERANCE_M", "AttemptOutcome", "AttemptState", "holds_intact", "step_start"]
+__all__ = ["HOLD_TILT_RAD", "HOLD_TOLERANCE_M", "AttemptOutcome", "AttemptState", "holds_intact", "step_start"]

@@ -14,9 +14,17 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from praxis_cli.geometry import SE3, Side
+from praxis_cli.geometry import SE3, Side, interpolate
 from praxis_cli.kinematics import ArmKinematics
-from praxis_cli.runtime.approach import APPROACH_M, approach_poses, is_grasp_approach, joint_path, straight_samples
+from praxis_cli.runtime.approach import (
+    APPROACH_M,
+    CARRY_STEP_RAD,
+    approach_poses,
+    carry_poses,
+    is_grasp_approach,
+    joint_path,
+    straight_samples,
+)
 from praxis_cli.runtime.attempt import AttemptOutcome, AttemptState, holds_intact, step_start
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance, palm_distance
 from praxis_cli.runtime.config import RunConfig
@@ -106,7 +114,7 @@ class SkillRunner:
             for j in range(max((len(r) for r in routes.values()), default=0)):
                 vias = {s: r[min(j, len(r) - 1)] for s, r in routes.items()}
                 self._move({**targets, **vias}, {}, closed, 0.0, height_m)
-            paths = self._approach_paths(schedule, k, targets)
+            paths = {**self._carry_paths(attempt, targets), **self._approach_paths(schedule, k, targets)}
             self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m, paths)
             prev_t = knot.t_s
             self._settle_grasps(schedule, k, closed, height_m)
@@ -222,6 +230,24 @@ class SkillRunner:
                 paths[side] = path
                 self.loop.log.event(self.loop.t_s, "manipulation", f"{side} keyframe {i}: straight approach",
                                     {"waypoints": len(path)})
+        return paths
+
+    def _carry_paths(self, attempt: AttemptState, targets: dict[Side, np.ndarray]) -> dict[Side, np.ndarray]:
+        """Side -> joint waypoints that keep a holding hand on the straight, slerped EE path to its target.
+
+        Only where the joint-space segment would turn the hand off that path by more than ``CARRY_STEP_RAD``
+        halfway (a short lift stays in joint space: its straight-line version set the waiting cup swinging).
+        """
+        paths = {}
+        for side in attempt.in_hand:
+            q0, q1 = self.loop.state.arm[side], targets[side]
+            T0, T1 = (self.kin.forward(q, str(side)) for q in (q0, q1))
+            halfway = self.kin.forward(0.5 * (q0 + q1), str(side))
+            if halfway.rotation.angle_to(interpolate(T0, T1, 0.5).rotation) <= CARRY_STEP_RAD:
+                continue
+            path = joint_path(self.kin, str(side), q0, carry_poses(T0, T1), self.config.ik)
+            if path is not None:
+                paths[side] = path
         return paths
 
     def _entry_vias(self, targets: dict[Side, np.ndarray]) -> dict[Side, tuple[np.ndarray, ...]]:

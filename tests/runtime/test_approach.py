@@ -7,7 +7,15 @@ from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.perception.objects.oracle import OracleConfig, OracleEstimator
 from praxis_cli.robots.g1 import NOMINAL_PELVIS_HEIGHT_M
-from praxis_cli.runtime.approach import APPROACH_M, STEP_M, approach_poses, is_grasp_approach
+from praxis_cli.runtime.approach import (
+    APPROACH_M,
+    CARRY_STEP_M,
+    CARRY_STEP_RAD,
+    STEP_M,
+    approach_poses,
+    carry_poses,
+    is_grasp_approach,
+)
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.executor import Executor
 from praxis_cli.runtime.navigation import TargetSeekingPlanner
@@ -95,3 +103,18 @@ def test_only_an_empty_hand_far_from_its_reference_object_may_fall_back_to_its_d
     assert not _away_from(a[0], empty_hand=False)
     assert not _away_from(a[3], empty_hand=True)  # the grasp pose itself
     assert not any(_away_from(x, empty_hand=True) for x in a[5:8])  # carrying the cup
+
+
+def test_a_carry_moves_on_the_straight_line_with_the_rotation_slerped():
+    T0 = SE3.from_rpy_xyz((0.1, -0.2, 0.3), (0.30, -0.20, 0.10))
+    T1 = SE3.from_rpy_xyz((0.1, -0.2, 1.1), (0.32, -0.05, 0.25))
+    poses = carry_poses(T0, T1)
+    assert poses[-1].distance_to(T1)[0] < 1e-12 and poses[-1].distance_to(T1)[1] < 1e-9
+    chain = [T0, *poses]
+    for a, b in zip(chain[:-1], chain[1:], strict=True):
+        shift, turn = a.distance_to(b)
+        assert shift <= CARRY_STEP_M + 1e-12 and turn <= CARRY_STEP_RAD + 1e-9
+    d = T1.translation - T0.translation
+    for T in poses:  # every position on the segment
+        v = T.translation - T0.translation
+        assert np.linalg.norm(np.cross(v, d)) < 1e-12

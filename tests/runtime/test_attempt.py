@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from praxis_cli.geometry import SE3, Side
-from praxis_cli.runtime.attempt import HOLD_TOLERANCE_M, AttemptState, holds_intact, step_start
+from praxis_cli.runtime.attempt import HOLD_TILT_RAD, HOLD_TOLERANCE_M, AttemptState, holds_intact, step_start
 from praxis_cli.runtime.schedule import build_schedule
 from tests.runtime.fakes import task_skill
 
@@ -46,5 +46,7 @@ def test_holds_intact_checks_the_held_object_is_where_the_grasp_puts_it(schedule
     assert holds_intact(state, schedule, k, T_ee, {"cup": where})
     dropped = SE3.from_translation(where.translation + (0.0, 0.0, -2 * HOLD_TOLERANCE_M))
     assert not holds_intact(state, schedule, k, T_ee, {"cup": dropped})
+    tipped = where @ SE3.from_rpy_xyz((0.0, 1.2 * HOLD_TILT_RAD, 0.0), (0.0, 0.0, 0.0))
+    assert not holds_intact(state, schedule, k, T_ee, {"cup": tipped})
     assert not holds_intact(AttemptState(), schedule, k, T_ee, {"cup": where})  # the hand never held it
     assert holds_intact(AttemptState(), schedule, 0, T_ee, {})  # nothing is held at the first knot

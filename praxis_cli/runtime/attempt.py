@@ -48,12 +48,15 @@ class AttemptState:
         solved: Side -> keyframe index -> its IK solution (7,) [rad].
         in_hand: Side -> (object, measured ``T_ee_object``) of what that hand holds now (set after its closure).
         knot_ee: Side -> EE target of the knot being planned (for objects the other hand carries).
+        spins: (side, round object) -> the turn about the object's axis [rad] that side's keyframes on it are
+            re-grounded with (``manipulation.SkillRunner._spins``).
     """
 
     grounded: dict[tuple[Side, int], SE3] = field(default_factory=dict)
     solved: dict[Side, dict[int, np.ndarray]] = field(default_factory=lambda: {s: {} for s in Side})
     in_hand: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
     knot_ee: dict[Side, SE3] = field(default_factory=dict)
+    spins: dict[tuple[Side, str], float] = field(default_factory=dict)
 
     def resumed(self, schedule: Schedule, knot: int) -> AttemptState:
         """The state to restart at ``knot`` with: holds of hands closed going into it, targets from before it."""
@@ -64,6 +67,7 @@ class AttemptState:
             grounded={key: T for key, T in self.grounded.items() if key[1] in before[key[0]]},
             solved={s: {i: q for i, q in self.solved[s].items() if i in before[s]} for s in Side},
             in_hand={s: h for s, h in self.in_hand.items() if s in holding},
+            spins={key: a for key, a in self.spins.items() if key[0] in holding},
         )
 
 

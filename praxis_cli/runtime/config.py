@@ -38,7 +38,9 @@ class RunConfig:
         wrap_shift_m: How far back along ``{side}_ee`` x a wrap grasp's approach and closure keyframes go, so the
             object sits that much farther along the Revo2 fingers than in the human hand [m]
             (``runtime/grasp_mapping.py``); 0 replays the demonstrated wrist pose.
-        wrap_clearance_m: ... and how far back along its z (off the object) [m].
+        wrap_clearance_m: ... and how far back along its z (off the object) [m]. 0 since the palm no longer
+            cuts into tall objects (``grasp_mapping.unrolled``): over 8 scripted Pour Water layouts 2 cm gave
+            Avg. Len. 1.62 (the bottle slipped out, held by the fingertips), 0 gave 2.12.
         instruction: Language instruction handed to the planner.
         calibration, tactile_config, safety, velocity, region, ik: Stage parameters.
     """
@@ -58,7 +60,7 @@ class RunConfig:
     reach_height: bool = True
     straight_approach: bool = True
     wrap_shift_m: float = 0.04
-    wrap_clearance_m: float = 0.02
+    wrap_clearance_m: float = 0.0
     instruction: str = "walk to the table and stop where the objects are within reach"
     calibration: CalibrationConfig = field(default_factory=CalibrationConfig)
     tactile_config: TactileConfig = field(default_factory=TactileConfig)

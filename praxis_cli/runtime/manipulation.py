@@ -1,11 +1,12 @@
 """Stage 3: executing one skill's schedule with re-grounding, IK, limits, tactile regulation and verification.
 
-At every knot the keyframes are re-grounded on the current object estimate (T̂_a = T̂_o ΔT), IK is solved
-warm-started from the arm's previous target, and both arms (and hands) move to the knot in one
-velocity/acceleration-limited joint-space segment while the lower body holds its height; into a grasp keyframe
-the grasping arm follows a straight approach along its palm normal instead (``approach.py``). After the feed-forward
-closure of a grasp the tactile regulator adjusts the hand commands. At the knot the verifier decides: success
-advances, uncertain observes again, failure ends the attempt (the executor re-perceives and restarts).
+At every knot the keyframes are re-grounded on the current object estimate and solved by IK (``grounding.py``),
+and both arms (and hands) move to the knot in one velocity/acceleration-limited joint-space segment while the
+lower body holds its height; into a grasp keyframe the grasping arm follows a straight approach along its palm
+normal instead, and a holding hand that would turn off its path follows the straight one (``approach.py``);
+empty hands route over objects in their way (``vias.py``). After the feed-forward closure of a grasp the tactile
+regulator adjusts the hand commands. At the knot the verifier decides: success advances, uncertain observes
+again, failure ends the attempt (the executor re-perceives and restarts, ``attempt.py``).
 """
 
 from __future__ import annotations
@@ -28,12 +29,12 @@ from praxis_cli.runtime.approach import (
 from praxis_cli.runtime.attempt import AttemptOutcome, AttemptState, holds_intact, step_start
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance, palm_distance
 from praxis_cli.runtime.config import RunConfig
-from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, mapped_target
+from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp
+from praxis_cli.runtime.grounding import KeyframeTargets
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
 from praxis_cli.runtime.loop import ControlLoop, arm_q
-from praxis_cli.runtime.regrounding import Anchor, align_spin, relative_pose
-from praxis_cli.runtime.safety import stale
-from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule, interpolate_targets
+from praxis_cli.runtime.regrounding import relative_pose
+from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule
 from praxis_cli.runtime.tactile import TactileRegulator
 from praxis_cli.runtime.trajectory import JointLimits, plan_path
 from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier, VerifierQuery
@@ -49,6 +50,7 @@ class SkillRunner:
         self.loop, self.verifier, self.config, self.kin = loop, verifier, config, kin
         self.obstacles = dict(obstacles or {})
         self.vias = ViaPlanner(kin, config.ik)
+        self.grounding = KeyframeTargets(loop, config, kin, self.obstacles)
         self.regulators = {s: TactileRegulator(config.tactile_config) for s in Side}
         sc = config.safety
         n = 14 + 12
@@ -104,7 +106,7 @@ class SkillRunner:
         prev_t = schedule.knots[first_knot].t_s if schedule.knots else 0.0
         for k in range(first_knot, len(schedule.knots)):
             knot = schedule.knots[k]
-            targets, why = self._targets(schedule, k, attempt, start)
+            targets, why = self.grounding.targets(schedule, k, attempt, start)
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
             motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k)) for s in schedule.sides}
@@ -125,96 +127,6 @@ class SkillRunner:
             if decision.verdict is Verdict.FAILURE:
                 return AttemptOutcome(k, k, decision.reason)
         return AttemptOutcome(len(schedule.knots), None)
-
-    # --- targets -------------------------------------------------------------------------------------
-    def _targets(self, schedule: Schedule, k: int, attempt: AttemptState, start: dict[Side, np.ndarray]):  # noqa: ANN202
-        out: dict[Side, np.ndarray] = {}
-        attempt.knot_ee = {}
-        for side in sorted(Side, key=lambda s: s not in attempt.in_hand):
-            kfs = schedule.keyframes[side]
-            if not kfs:
-                out[side] = start[side]
-                continue
-            here = schedule.knots[k].keyframes.get(side)
-            needed = [here] if here is not None else _neighbours(schedule, side, k)
-            for i in needed:
-                if i is None:
-                    continue
-                why = self._solve(schedule, side, i, attempt, store=here is not None)
-                if why:
-                    return None, why
-            out[side] = interpolate_targets(schedule, side, attempt.solved[side], start[side], k)
-            attempt.knot_ee[side] = self.kin.forward(out[side], str(side))
-        return out, ""
-
-    def _solve(self, schedule: Schedule, side: Side, i: int, attempt: AttemptState, store: bool) -> str:
-        """Re-ground keyframe i of ``side`` and solve its IK; returns a failure reason or ""."""
-        if not store and i in attempt.solved[side]:
-            return ""
-        kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
-        T_target = kf.T_robot_ee.to_se3()
-        if anchor.object is not None and anchor.T_object_ee is not None:
-            T_object = self._reference_pose(side, anchor.object, anchor.anchor_index, i, attempt, store, schedule)
-            if T_object is None:
-                return f"stale perception: {anchor.object} not seen for {self.config.safety.stale_perception_s} s"
-            bounds = self.obstacles.get(anchor.object)
-            T_wrist = mapped_target(T_object @ anchor.T_object_ee, schedule.keyframes[side], i,
-                                    self.config.wrap_shift_m, self.config.wrap_clearance_m,
-                                    None if bounds is None else (T_object, bounds))
-            candidates = [_through_held_object(kf, anchor, T_object, attempt.in_hand.get(side), T_wrist), T_wrist]
-            if _away_from(anchor, side not in attempt.in_hand):
-                candidates.append(T_target)  # a waiting pose: as demonstrated when the re-grounded one is out of reach
-        else:
-            candidates = [T_target]
-        warm = _previous(attempt.solved[side], i)
-        q0 = warm if warm is not None else self.loop.state.arm[side]
-        results = []
-        for T in _distinct(candidates):
-            results.append(self.kin.solve_ik(T, str(side), q0, self.config.ik))
-            if results[-1].success:
-                break
-        result = results[-1]
-        if not result.success:
-            first = results[0]
-            return (f"{side} keyframe {i} ({kf.step}) unreachable: IK did not converge, "
-                    f"{1000 * first.position_error_m:.0f} mm / {np.rad2deg(first.rotation_error_rad):.0f} deg off")
-        attempt.solved[side][i] = np.array(result.q)
-        return ""
-
-    def _reference_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
-                        store: bool, schedule: Schedule) -> SE3 | None:
-        """The pose a keyframe is re-grounded on.
-
-        Where the other hand will carry ``name`` at this knot, or else the perceived pose (anchored on its last
-        resting pose).
-        """
-        other = side.other
-        held = attempt.in_hand.get(other)
-        if held is not None and held[0] == name and other in attempt.knot_ee:
-            return attempt.knot_ee[other] @ held[1]
-        return self._object_pose(side, name, anchor_index, i, attempt, store, schedule)
-
-    def _object_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
-                     store: bool, schedule: Schedule) -> SE3 | None:
-        if anchor_index != i and (side, anchor_index) in attempt.grounded:
-            return attempt.grounded[(side, anchor_index)]
-        estimate = self.loop.state.estimate
-        limit = self.config.safety.stale_perception_s
-        if stale([estimate.age(name, self.loop.t_s)], limit):
-            estimate = self.loop.fresh_estimate(limit)
-            if stale([estimate.age(name, self.loop.t_s)], limit):
-                return None
-        T = self._unspun(name, estimate.poses[name], schedule.keyframes[side][anchor_index])
-        if store and anchor_index == i:
-            attempt.grounded[(side, i)] = T
-        return T
-
-    def _unspun(self, name: str, T_robot_object: SE3, kf: Keyframe) -> SE3:
-        """A round object's estimate turned to the spin it had at keyframe ``kf`` (``regrounding.align_spin``)."""
-        bounds, demo = self.obstacles.get(name), kf.object_poses.get(name)
-        if bounds is None or not bounds.round_about_z or demo is None:
-            return T_robot_object
-        return align_spin(T_robot_object, demo.to_se3())
 
     # --- motion --------------------------------------------------------------------------------------
     def _approach_paths(self, schedule: Schedule, k: int, targets: dict[Side, np.ndarray]) -> dict[Side, np.ndarray]:
@@ -271,7 +183,7 @@ class SkillRunner:
             kfs = schedule.keyframes[side]
             if side in attempt.in_hand or i + 1 >= len(kfs) or not is_grasp_approach(kfs, i + 1):
                 continue
-            if self._solve(schedule, side, i + 1, attempt, store=False):
+            if self.grounding.solve(schedule, side, i + 1, attempt, store=False):
                 continue
             T_grasp = self.kin.forward(attempt.solved[side][i + 1], str(side))
             for T_pre in self._pregrasps(side, T_grasp, float(motors[side][1])):
@@ -366,7 +278,7 @@ class SkillRunner:
             estimate = self.loop.fresh_estimate(0.5)
             if name is not None and kf is not None and name in estimate.poses:
                 T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
-                T_object = self._unspun(name, estimate.poses[name], kf)
+                T_object = self.grounding.unspun(name, estimate.poses[name], kf)
                 bounds = self.obstacles.get(name)
                 if bounds is not None and palm_distance(T_ee, T_object, bounds) > HOLD_REACH_M:
                     continue  # a hand curled away from the object (a person's relaxed hand) holds nothing
@@ -427,29 +339,6 @@ class SkillRunner:
         return VerifierQuery(obs.t_s, schedule.knots[k].step, k, tuple(expectations), T_ee, estimate.poses, ages)
 
 
-def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tuple[str, SE3] | None,
-                         T_target: SE3) -> SE3:
-    """The EE target that puts the held object where the demonstration had it (object-centric replay).
-
-    The Revo2 holds an object elsewhere in the hand than the demonstrating person (deeper along the fingers,
-    at another roll): replaying the wrist's path would carry the object off the demonstrated path by that
-    difference. With the measured grasp ``T_ee_object`` the target becomes
-    ``T̂_reference (T_robot_reference^-1 T_robot_held)_demo T_ee_held^-1``. Without a hold, or when the keyframe
-    does not show the held object, the wrist target stays as re-grounded.
-    """
-    if held is None:
-        return T_target
-    name, T_ee_held = held
-    demo_held, demo_ref = kf.object_poses.get(name), kf.object_poses.get(anchor.object or "")
-    if demo_held is None:
-        return T_target
-    if anchor.object == name:
-        demo_ref = None  # the held object's own keyframes are anchored on its resting pose
-    T_robot_ref = (demo_ref.to_se3() if demo_ref is not None
-                   else kf.T_robot_ee.to_se3() @ anchor.T_object_ee.inverse())
-    return T_reference @ T_robot_ref.inverse() @ demo_held.to_se3() @ T_ee_held.inverse()
-
-
 def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]) -> np.ndarray:
     """(m, 26) rows from ``start`` to ``end``, linear except the arms given a joint path (resampled to m rows).
 
@@ -476,37 +365,4 @@ RELEASE_LIFT_M = 0.08
 """How far a released hand rises before a restart [m]."""
 PREGRASP_BACKOFFS_M = (APPROACH_M, APPROACH_M + 0.03, APPROACH_M + 0.06)
 """Distances back along the palm normal from a grasp at which the robot's pre-grasp may be [m]."""
-AWAY_M = 0.15
-"""An open hand farther than this from its reference object is waiting, not interacting with it [m]."""
-
-
-def _away_from(anchor: Anchor, empty_hand: bool) -> bool:
-    """Whether a keyframe is a waiting pose: an empty hand more than ``AWAY_M`` from its reference object."""
-    return (empty_hand and not anchor.carried and anchor.T_object_ee is not None
-            and float(np.linalg.norm(anchor.T_object_ee.translation)) > AWAY_M)
-
-
-def _distinct(candidates: list[SE3]) -> list[SE3]:
-    """``candidates`` without repeats of the same object (the held-object target is often the wrist target)."""
-    out: list[SE3] = []
-    for T in candidates:
-        if all(T is not other for other in out):
-            out.append(T)
-    return out
-
-
-def _neighbours(schedule: Schedule, side: Side, k: int) -> list[int | None]:
-    """Indices of ``side``'s keyframes just before and just after knot ``k`` (None when absent)."""
-    t = schedule.knots[k].t_s
-    times = [kf.t_s for kf in schedule.keyframes[side]]
-    before = [i for i, tk in enumerate(times) if tk <= t]
-    after = [i for i, tk in enumerate(times) if tk > t]
-    return [before[-1] if before else None, after[0] if after else None]
-
-
-def _previous(solved: dict[int, np.ndarray], i: int) -> np.ndarray | None:
-    earlier = [j for j in solved if j < i]
-    return solved[max(earlier)] if earlier else None
-
-
 __all__ = ["SkillRunner"]

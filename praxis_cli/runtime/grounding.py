@@ -1,0 +1,222 @@
+"""Keyframe targets at a knot: re-grounded on the perceived objects and solved by IK.
+
+Each keyframe is re-grounded on its anchoring object's estimate (T̂_a = T̂_o ΔT, ``regrounding.py``), or on
+the target of the other hand where that hand carries the object (hand-overs, pouring); a hand holding the
+object puts *the object* where the demonstration had it (object-centric replay); wraps are mapped for the
+Revo2 (``grasp_mapping.py``); a round object's estimate loses its spin, and its grasp may turn about its axis
+when the demonstrated spin is out of reach. IK is warm-started from the arm's previous keyframe.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from praxis_cli.geometry import SE3, Side
+from praxis_cli.kinematics import ArmKinematics
+from praxis_cli.runtime.attempt import AttemptState
+from praxis_cli.runtime.clearance import ObjectBounds
+from praxis_cli.runtime.config import RunConfig
+from praxis_cli.runtime.grasp_mapping import mapped_target
+from praxis_cli.runtime.loop import ControlLoop
+from praxis_cli.runtime.regrounding import Anchor, align_spin
+from praxis_cli.runtime.safety import stale
+from praxis_cli.runtime.schedule import Schedule, interpolate_targets
+from praxis_cli.schema import Keyframe
+
+SPIN_TRIES_DEG = (15, -15, 30, -30, 45, -45, 60, -60, 90, -90)
+"""Turns about a round object's axis tried for a keyframe out of reach at the demonstrated spin [deg]."""
+
+
+class KeyframeTargets:
+    """Re-grounded, IK-solved keyframe targets for one skill run (see the module docstring)."""
+
+    def __init__(self, loop: ControlLoop, config: RunConfig, kin: ArmKinematics,
+                 obstacles: Mapping[str, ObjectBounds]) -> None:
+        self.loop, self.config, self.kin, self.obstacles = loop, config, kin, obstacles
+
+    def targets(self, schedule: Schedule, k: int, attempt: AttemptState,
+                start: dict[Side, np.ndarray]) -> tuple[dict[Side, np.ndarray] | None, str]:
+        """Side -> arm target (7,) [rad] at knot ``k``, or None and the reason (unreachable, stale).
+
+        An arm without keyframes stays at ``start``; between its keyframes it is interpolated
+        (``schedule.interpolate_targets``). Arms holding an object are solved first, so the other hand can be
+        re-grounded on their targets.
+        """
+        out: dict[Side, np.ndarray] = {}
+        attempt.knot_ee = {}
+        for side in sorted(Side, key=lambda s: s not in attempt.in_hand):
+            kfs = schedule.keyframes[side]
+            if not kfs:
+                out[side] = start[side]
+                continue
+            here = schedule.knots[k].keyframes.get(side)
+            needed = [here] if here is not None else _neighbours(schedule, side, k)
+            for i in needed:
+                if i is None:
+                    continue
+                why = self.solve(schedule, side, i, attempt, store=here is not None)
+                if why:
+                    return None, why
+            out[side] = interpolate_targets(schedule, side, attempt.solved[side], start[side], k)
+            attempt.knot_ee[side] = self.kin.forward(out[side], str(side))
+        return out, ""
+
+    def solve(self, schedule: Schedule, side: Side, i: int, attempt: AttemptState, store: bool) -> str:
+        """Re-ground keyframe i of ``side`` and solve its IK; returns a failure reason or ""."""
+        if not store and i in attempt.solved[side]:
+            return ""
+        kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
+        warm = _previous(attempt.solved[side], i)
+        q0 = warm if warm is not None else self.loop.state.arm[side]
+        if anchor.object is None or anchor.T_object_ee is None:
+            results = self._first_solution([kf.T_robot_ee.to_se3()], side, q0)
+        else:
+            T_object = self._reference_pose(side, anchor.object, anchor.anchor_index, i, attempt, store, schedule)
+            if T_object is None:
+                return f"stale perception: {anchor.object} not seen for {self.config.safety.stale_perception_s} s"
+            key = (side, anchor.object)
+            for spin in self._spins(key, attempt):
+                T_spun = T_object @ SE3.from_rpy_xyz((0.0, 0.0, spin), (0.0, 0.0, 0.0))
+                results = self._first_solution(self._candidates(schedule, side, i, attempt, T_spun), side, q0)
+                if results[-1].success:
+                    if spin != attempt.spins.get(key, 0.0):
+                        attempt.spins[key] = spin
+                        self.loop.log.event(self.loop.t_s, "manipulation", f"{side} grasps {anchor.object} turned "
+                                            f"{np.rad2deg(spin):.0f} deg about its axis (keyframe {i} reachable)")
+                    break
+        result = results[-1]
+        if not result.success:
+            first = results[0]
+            return (f"{side} keyframe {i} ({kf.step}) unreachable: IK did not converge, "
+                    f"{1000 * first.position_error_m:.0f} mm / {np.rad2deg(first.rotation_error_rad):.0f} deg off")
+        attempt.solved[side][i] = np.array(result.q)
+        return ""
+
+    def _spins(self, key: tuple[Side, str], attempt: AttemptState) -> list[float]:
+        """Turns [rad] about a round object's axis to re-ground a keyframe with: the chosen one, then others.
+
+        A round object (``ObjectBounds.round_about_z``) can be taken at any spin; a hand not holding it tries
+        ``SPIN_TRIES_DEG`` in turn when its demonstrated spin is out of reach.
+        """
+        current = attempt.spins.get(key, 0.0)
+        bounds = self.obstacles.get(key[1])
+        if bounds is None or not bounds.round_about_z or key[0] in attempt.in_hand:
+            return [current]
+        return [current, *(current + np.deg2rad(d) for d in SPIN_TRIES_DEG)]
+
+    def _candidates(self, schedule: Schedule, side: Side, i: int, attempt: AttemptState, T_object: SE3) -> list[SE3]:
+        """EE targets for keyframe i re-grounded on ``T_object``, in order of preference."""
+        kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
+        bounds = self.obstacles.get(anchor.object or "")
+        T_wrist = mapped_target(T_object @ anchor.T_object_ee, schedule.keyframes[side], i,
+                                self.config.wrap_shift_m, self.config.wrap_clearance_m,
+                                None if bounds is None else (T_object, bounds))
+        candidates = [_through_held_object(kf, anchor, T_object, attempt.in_hand.get(side), T_wrist), T_wrist]
+        if _away_from(anchor, side not in attempt.in_hand):
+            candidates.append(kf.T_robot_ee.to_se3())  # a waiting pose: as demonstrated when out of reach
+        return _distinct(candidates)
+
+    def _first_solution(self, targets: list[SE3], side: Side, q0: np.ndarray) -> list:  # noqa: ANN401
+        """IK results for ``targets`` in turn, up to the first that converges."""
+        results = []
+        for T in targets:
+            results.append(self.kin.solve_ik(T, str(side), q0, self.config.ik))
+            if results[-1].success:
+                break
+        return results
+
+    def _reference_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
+                        store: bool, schedule: Schedule) -> SE3 | None:
+        """The pose a keyframe is re-grounded on.
+
+        Where the other hand will carry ``name`` at this knot, or else the perceived pose (anchored on its last
+        resting pose).
+        """
+        other = side.other
+        held = attempt.in_hand.get(other)
+        if held is not None and held[0] == name and other in attempt.knot_ee:
+            return attempt.knot_ee[other] @ held[1]
+        return self._object_pose(side, name, anchor_index, i, attempt, store, schedule)
+
+    def _object_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
+                     store: bool, schedule: Schedule) -> SE3 | None:
+        if anchor_index != i and (side, anchor_index) in attempt.grounded:
+            return attempt.grounded[(side, anchor_index)]
+        estimate = self.loop.state.estimate
+        limit = self.config.safety.stale_perception_s
+        if stale([estimate.age(name, self.loop.t_s)], limit):
+            estimate = self.loop.fresh_estimate(limit)
+            if stale([estimate.age(name, self.loop.t_s)], limit):
+                return None
+        T = self.unspun(name, estimate.poses[name], schedule.keyframes[side][anchor_index])
+        if store and anchor_index == i:
+            attempt.grounded[(side, i)] = T
+        return T
+
+    def unspun(self, name: str, T_robot_object: SE3, kf: Keyframe) -> SE3:
+        """A round object's estimate turned to the spin it had at keyframe ``kf`` (``regrounding.align_spin``)."""
+        bounds, demo = self.obstacles.get(name), kf.object_poses.get(name)
+        if bounds is None or not bounds.round_about_z or demo is None:
+            return T_robot_object
+        return align_spin(T_robot_object, demo.to_se3())
+
+
+def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tuple[str, SE3] | None,
+                         T_target: SE3) -> SE3:
+    """The EE target that puts the held object where the demonstration had it (object-centric replay).
+
+    The Revo2 holds an object elsewhere in the hand than the demonstrating person (deeper along the fingers,
+    at another roll): replaying the wrist's path would carry the object off the demonstrated path by that
+    difference. With the measured grasp ``T_ee_object`` the target becomes
+    ``T̂_reference (T_robot_reference^-1 T_robot_held)_demo T_ee_held^-1``. Without a hold, or when the keyframe
+    does not show the held object, the wrist target stays as re-grounded.
+    """
+    if held is None:
+        return T_target
+    name, T_ee_held = held
+    demo_held, demo_ref = kf.object_poses.get(name), kf.object_poses.get(anchor.object or "")
+    if demo_held is None:
+        return T_target
+    if anchor.object == name:
+        demo_ref = None  # the held object's own keyframes are anchored on its resting pose
+    T_robot_ref = (demo_ref.to_se3() if demo_ref is not None
+                   else kf.T_robot_ee.to_se3() @ anchor.T_object_ee.inverse())
+    return T_reference @ T_robot_ref.inverse() @ demo_held.to_se3() @ T_ee_held.inverse()
+
+
+AWAY_M = 0.15
+"""An open hand farther than this from its reference object is waiting, not interacting with it [m]."""
+
+
+def _away_from(anchor: Anchor, empty_hand: bool) -> bool:
+    """Whether a keyframe is a waiting pose: an empty hand more than ``AWAY_M`` from its reference object."""
+    return (empty_hand and not anchor.carried and anchor.T_object_ee is not None
+            and float(np.linalg.norm(anchor.T_object_ee.translation)) > AWAY_M)
+
+
+def _distinct(candidates: list[SE3]) -> list[SE3]:
+    """``candidates`` without repeats of the same object (the held-object target is often the wrist target)."""
+    out: list[SE3] = []
+    for T in candidates:
+        if all(T is not other for other in out):
+            out.append(T)
+    return out
+
+
+def _neighbours(schedule: Schedule, side: Side, k: int) -> list[int | None]:
+    """Indices of ``side``'s keyframes just before and just after knot ``k`` (None when absent)."""
+    t = schedule.knots[k].t_s
+    times = [kf.t_s for kf in schedule.keyframes[side]]
+    before = [i for i, tk in enumerate(times) if tk <= t]
+    after = [i for i, tk in enumerate(times) if tk > t]
+    return [before[-1] if before else None, after[0] if after else None]
+
+
+def _previous(solved: dict[int, np.ndarray], i: int) -> np.ndarray | None:
+    earlier = [j for j in solved if j < i]
+    return solved[max(earlier)] if earlier else None
+
+
+__all__ = ["AWAY_M", "SPIN_TRIES_DEG", "KeyframeTargets"]

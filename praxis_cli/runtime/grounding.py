@@ -29,6 +29,10 @@ SPIN_TRIES_DEG = (15, -15, 30, -30, 45, -45, 60, -60, 90, -90)
 """Turns about a round object's axis tried for a keyframe out of reach at the demonstrated spin [deg]."""
 
 
+OCCLUDER_M = 0.2
+"""A hand whose EE is this close to an object's last grounded pose may be what hides its marker [m]."""
+
+
 class KeyframeTargets:
     """Re-grounded, IK-solved keyframe targets for one skill run (see the module docstring)."""
 
@@ -75,7 +79,8 @@ class KeyframeTargets:
         else:
             T_object = self._reference_pose(side, anchor.object, anchor.anchor_index, i, attempt, store, schedule)
             if T_object is None:
-                return f"stale perception: {anchor.object} not seen for {self.config.safety.stale_perception_s} s"
+                return (f"stale perception: {anchor.object} not seen for {self.config.safety.stale_perception_s} s "
+                        f"({side} keyframe {i}, {kf.step})")
             key = (side, anchor.object)
             for spin in self._spins(key, attempt):
                 T_spun = T_object @ SE3.from_rpy_xyz((0.0, 0.0, spin), (0.0, 0.0, 0.0))
@@ -148,12 +153,30 @@ class KeyframeTargets:
         limit = self.config.safety.stale_perception_s
         if stale([estimate.age(name, self.loop.t_s)], limit):
             estimate = self.loop.fresh_estimate(limit)
-            if stale([estimate.age(name, self.loop.t_s)], limit):
-                return None
-        T = self.unspun(name, estimate.poses[name], schedule.keyframes[side][anchor_index])
-        if store and anchor_index == i:
+        if stale([estimate.age(name, self.loop.t_s)], limit):
+            T = self._occluded_pose(side, name, i, attempt, schedule)
+        else:
+            T = self.unspun(name, estimate.poses[name], schedule.keyframes[side][anchor_index])
+        if T is not None and store and anchor_index == i:
             attempt.grounded[(side, i)] = T
         return T
+
+    def _occluded_pose(self, side: Side, name: str, i: int, attempt: AttemptState, schedule: Schedule) -> SE3 | None:
+        """Where ``name`` was last grounded for ``side``'s earlier keyframes, while that hand is at it.
+
+        The hand closing on an object hides its marker from the head camera (Pour Water's cup went unseen for
+        over a second in every camera run, which stopped the run as stale perception). Within ``OCCLUDER_M``
+        of the object's last grounded pose the hand is taken to be what hides it and that pose stands; the
+        verifier still checks the object afterwards. None (stale) otherwise.
+        """
+        earlier = [j for (s_, j) in attempt.grounded if s_ is side and j < i
+                   and schedule.keyframes[side][j].reference_object == name]
+        if not earlier:
+            return None
+        T = attempt.grounded[(side, max(earlier))]
+        T_ee = self.kin.forward(self.loop.state.arm[side], str(side))
+        near = float(np.linalg.norm(T_ee.translation - T.translation)) <= OCCLUDER_M
+        return T if near else None
 
     def unspun(self, name: str, T_robot_object: SE3, kf: Keyframe) -> SE3:
         """A round object's estimate turned to the spin it had at keyframe ``kf`` (``regrounding.align_spin``)."""
@@ -219,4 +242,4 @@ def _previous(solved: dict[int, np.ndarray], i: int) -> np.ndarray | None:
     return solved[max(earlier)] if earlier else None
 
 
-__all__ = ["AWAY_M", "SPIN_TRIES_DEG", "KeyframeTargets"]
+__all__ = ["AWAY_M", "OCCLUDER_M", "SPIN_TRIES_DEG", "KeyframeTargets"]

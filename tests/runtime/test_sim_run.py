@@ -14,10 +14,11 @@ from praxis_cli.tasks import get_task, random_layout
 from tests.runtime.fakes import GraspingFake, task_skill
 
 
-def _sim_run(task_name, config, start=StartPose(), seed=None, **session):  # noqa: B008 - frozen
+def _sim_run(task_name, config, start=StartPose(), seed=None, camera=False, **session):  # noqa: B008 - frozen
     task = get_task(task_name)
     layout = task.default_layout() if seed is None else random_layout(task, np.random.default_rng(seed))
-    backend = backends.make_backend("sim", task, layout, BackendOptions(seed=seed or 0, start=start))
+    options = BackendOptions(seed=seed or 0, start=start, camera=camera)
+    backend = backends.make_backend("sim", task, layout, options)
     with backend:
         return run_skills(backend, task, [task_skill(task_name, layout)], config, SessionOptions(**session))
 
@@ -36,7 +37,18 @@ def test_sim_without_calibration_fails_with_an_unreachable_keyframe():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="the demonstrated side grasp does not lift the cup (docs/RUNTIME.md, Known gaps)")
+def test_camera_perception_grounds_the_skill_through_the_occluding_grasp():
+    """ArUco on the rendered head-camera frames: walk, calibrate and manipulate without a stale-perception stop.
+
+    The closing hand hides the cup's marker for over a second; the pose it was grounded on stands meanwhile.
+    """
+    result = _sim_run("pour_water", RunConfig(max_retries=0), StartPose(3.0), camera=True, perception="camera")
+    assert result.steps[0].success and result.steps[1].success, result.steps[:2]
+    assert result.steps[2].reached and not any("stale" in s.detail for s in result.steps), result.steps
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(reason="grasps slip while carried, the hand-over pushes the cup (docs/RUNTIME.md, Known gaps)")
 @pytest.mark.parametrize("task_name", ["hand_over", "pour_water"])
 @pytest.mark.parametrize("seed", [None, 7])
 def test_task_completes_every_step_in_simulation(task_name, seed):

@@ -219,10 +219,12 @@ class TargetSeekingPlanner:
             return f"The next action is turn left {self.lost_turn_deg} degrees."
         x, y = float(target[0]), float(target[1])
         bearing = math.atan2(y, x)
-        if self.region.contains(target) or x < self.region.x_min_m:
+        if self.region.contains(target):
             return "stop"
-        if abs(bearing) > self.region.heading_tol_rad and x > self.region.x_stop_m + 0.3:
-            return _turn_text(bearing)
+        if abs(bearing) > self.region.heading_tol_rad and math.hypot(x, y) > self.region.x_stop_m + 0.3:
+            return _turn_text(bearing)  # by distance, not x: a start turned 60-90 deg away sees the table beside it
+        if x < self.region.x_min_m:
+            return "stop"
         if x > self.region.x_stop_m and x - STEP_M >= self.region.x_near_m:
             return _forward_text(x - self.region.x_stop_m, x - self.region.x_near_m)
         return _side_text(y)

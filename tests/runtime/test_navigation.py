@@ -63,6 +63,8 @@ def test_planner_turns_then_walks_then_stops():
     assert p.next_action(view((0.45, 0.0))) == "stop"
     assert "move right" in p.next_action(view((0.5, -0.3)))
     assert "turn" in p.next_action(NavigationView(0.0, None, SE3.identity()))
+    # started turned away: the table is beside the robot, not too close in front of it
+    assert "turn left" in p.next_action(view((0.1, 5.0))) and "turn right" in p.next_action(view((0.62, -4.0)))
 
 
 @pytest.mark.parametrize("x", np.linspace(0.62, 3.0, 40))

@@ -1,7 +1,7 @@
 """Step-wise success over randomised layouts, Avg. Len., real-time factor and per-tick compute of `praxis run`.
 
 Usage: python benchmarks/bench_run.py SKILL.json --task hand_over [--trials 3] [--backend sim]
-       [--start-distance 3] [--approach straight] [--perception oracle] [--set FIELD=VALUE ...]
+       [--start-distance 3] [--approach straight] [--perception oracle] [--set FIELD=VALUE ...] [--details]
        python benchmarks/bench_run.py scripted --task hand_over ...
 
 ``scripted`` runs the task's own scripted demonstration at its default layout as the skill (its wrist
@@ -38,6 +38,7 @@ def main() -> None:
     p.add_argument("--start-distance", type=float, default=3.0)
     p.add_argument("--approach", default="straight")
     p.add_argument("--perception", default="oracle")
+    p.add_argument("--details", action="store_true", help="print each trial's first failed step and its reason")
     p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                    help="override a numeric RunConfig field, e.g. --set wrap_clearance_m=0.01")
     a = p.parse_args()
@@ -54,6 +55,9 @@ def main() -> None:
             config = replace(RunConfig(navigate=a.start_distance > 0), **overrides)
             results.append(run_skills(backend, task, [skill], config,
                                       SessionOptions(perception=a.perception)))
+        if a.details:
+            failed = next((st for st in results[-1].steps if not st.success), None)
+            print(f"trial {trial}: " + ("all steps" if failed is None else f"{failed.name}: {failed.detail}"))
     print(format_table(results))
     sim, wall = sum(r.sim_time_s for r in results), sum(r.wall_time_s for r in results)
     print(f"Avg. Len. {average_length(results):.2f}; real-time factor {sim / wall:.2f}x")

@@ -16,7 +16,7 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, interpolate
 from praxis_cli.kinematics import ArmKinematics, IKOptions
-from praxis_cli.runtime.schedule import CLOSED_SUM
+from praxis_cli.runtime.regrounding import is_closed
 from praxis_cli.schema import Keyframe
 
 APPROACH_M = 0.10
@@ -38,7 +38,7 @@ def is_grasp_approach(keyframes: list[Keyframe], i: int) -> bool:
     Its hand is open, a later keyframe at the same pose (the hand waits and closes in place) is closed, and
     the previous keyframe is more than half the approach away (there is an approach to straighten).
     """
-    if i == 0 or sum(keyframes[i].motor_commands) >= CLOSED_SUM:
+    if i == 0 or is_closed(keyframes[i]):
         return False
     T_i = keyframes[i].T_robot_ee.to_se3()
     if _distance(keyframes[i - 1].T_robot_ee.to_se3(), T_i) <= APPROACH_M / 2:
@@ -46,7 +46,7 @@ def is_grasp_approach(keyframes: list[Keyframe], i: int) -> bool:
     for kf in keyframes[i + 1 :]:
         if _distance(kf.T_robot_ee.to_se3(), T_i) > SAME_POSE_M:
             return False
-        if sum(kf.motor_commands) >= CLOSED_SUM:
+        if is_closed(kf):
             return True
     return False
 

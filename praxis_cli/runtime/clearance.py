@@ -110,11 +110,9 @@ def hand_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBound
     The straight thumb is turned to ``thumb_aux_units`` (ThumbAux command) on ``side``.
     """
     hand = np.concatenate([HAND_POINTS_EE, thumb_points(side, thumb_aux_units)])
-    points = hand @ T_robot_ee.rotation.as_matrix().T + T_robot_ee.translation
     best, name = np.inf, ""
     for obj, (T_robot_object, bounds) in objects.items():
-        inv = T_robot_object.inverse()
-        local = points @ inv.rotation.as_matrix().T + inv.translation
+        local = (T_robot_object.inverse() @ T_robot_ee) @ hand
         d = float(_distance(local, bounds).min()) - HAND_POINT_RADIUS_M
         if d < best:
             best, name = d, obj

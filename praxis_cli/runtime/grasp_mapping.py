@@ -21,6 +21,7 @@ import numpy as np
 from praxis_cli.geometry import SE3, SO3, Side
 from praxis_cli.runtime.approach import SAME_POSE_M, is_grasp_approach
 from praxis_cli.runtime.clearance import HAND_POINT_RADIUS_M, HAND_POINTS_EE, PALM_CENTRE_EE, ObjectBounds
+from praxis_cli.runtime.regrounding import is_closed
 from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule
 from praxis_cli.schema import Keyframe
 
@@ -54,7 +55,7 @@ def grasp_episode(keyframes: list[Keyframe], i: int) -> int | None:
             return None
         if is_grasp_approach(keyframes, j):
             return _closing(keyframes, j, i)
-        if j < i and _closed(keyframes[j]):
+        if j < i and is_closed(keyframes[j]):
             return None
     return None
 
@@ -126,9 +127,7 @@ def _open_hand_clear(T_robot_ee: SE3, T_robot_object: SE3, bounds: ObjectBounds)
     The points must lie outside the cylinder itself (a finger's padding may graze a cup's rim) and their
     padding above the base plane.
     """
-    points = HAND_POINTS_EE @ T_robot_ee.rotation.as_matrix().T + T_robot_ee.translation
-    inv = T_robot_object.inverse()
-    local = points @ inv.rotation.as_matrix().T + inv.translation
+    local = (T_robot_object.inverse() @ T_robot_ee) @ HAND_POINTS_EE
     radial = np.hypot(local[:, 0], local[:, 1]) - bounds.radius_m
     above = local[:, 2] - bounds.z_min_m
     return bool(np.all((radial >= 0.0) | (local[:, 2] > bounds.z_max_m + HAND_POINT_RADIUS_M))
@@ -172,13 +171,9 @@ def _closing(keyframes: list[Keyframe], start: int, i: int) -> int | None:
     for k in range(start + 1, len(keyframes)):
         if _distance(keyframes[k], keyframes[start]) > SAME_POSE_M:
             return None
-        if _closed(keyframes[k]):
+        if is_closed(keyframes[k]):
             return k if k >= i else None
     return None
-
-
-def _closed(kf: Keyframe) -> bool:
-    return sum(kf.motor_commands) >= CLOSED_SUM
 
 
 def _distance(a: Keyframe, b: Keyframe) -> float:

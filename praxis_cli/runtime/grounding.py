@@ -14,7 +14,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from praxis_cli.geometry import SE3, Side
-from praxis_cli.kinematics import ArmKinematics
+from praxis_cli.kinematics import ArmKinematics, IKResult
 from praxis_cli.runtime.attempt import AttemptState
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
@@ -27,8 +27,8 @@ from praxis_cli.schema import Keyframe
 
 SPIN_TRIES_DEG = (15, -15, 30, -30, 45, -45, 60, -60, 90, -90)
 """Turns about a round object's axis tried for a keyframe out of reach at the demonstrated spin [deg]."""
-
-
+AWAY_M = 0.15
+"""An open hand farther than this from its reference object is waiting, not interacting with it [m]."""
 OCCLUDER_M = 0.2
 """A hand whose EE is this close to an object's last grounded pose may be what hides its marker [m]."""
 
@@ -123,7 +123,7 @@ class KeyframeTargets:
             candidates.append(kf.T_robot_ee.to_se3())  # a waiting pose: as demonstrated when out of reach
         return _distinct(candidates)
 
-    def _first_solution(self, targets: list[SE3], side: Side, q0: np.ndarray) -> list:  # noqa: ANN401
+    def _first_solution(self, targets: list[SE3], side: Side, q0: np.ndarray) -> list[IKResult]:
         """IK results for ``targets`` in turn, up to the first that converges."""
         results = []
         for T in targets:
@@ -207,10 +207,6 @@ def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: t
     T_robot_ref = (demo_ref.to_se3() if demo_ref is not None
                    else kf.T_robot_ee.to_se3() @ anchor.T_object_ee.inverse())
     return T_reference @ T_robot_ref.inverse() @ demo_held.to_se3() @ T_ee_held.inverse()
-
-
-AWAY_M = 0.15
-"""An open hand farther than this from its reference object is waiting, not interacting with it [m]."""
 
 
 def _away_from(anchor: Anchor, empty_hand: bool) -> bool:

@@ -41,6 +41,15 @@ from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier
 from praxis_cli.runtime.vias import TRANSIT_CLEARANCE_M, ViaPlanner
 from praxis_cli.schema import Keyframe
 
+HOLD_REACH_M = 0.06
+"""A closed hand whose palm centre is farther than this from an object's bounds does not hold it [m]."""
+RELEASE_S = 0.6
+"""Duration of the opening, and of the lift, of a hand released before a restart [s]."""
+RELEASE_LIFT_M = 0.08
+"""How far a released hand rises before a restart [m]."""
+PREGRASP_BACKOFFS_M = (APPROACH_M, APPROACH_M + 0.03, APPROACH_M + 0.06)
+"""Distances back along the palm normal from a grasp at which the robot's pre-grasp may be [m]."""
+
 
 class SkillRunner:
     """Runs a schedule on the control loop (see the module docstring)."""
@@ -274,9 +283,10 @@ class SkillRunner:
                 continue
             if side in attempt.in_hand:
                 continue
-            name, kf = self._grasped_object(schedule, side, k)
+            kf = self._grasping_keyframe(schedule, side, k)
+            name = None if kf is None else kf.reference_object
             estimate = self.loop.fresh_estimate(0.5)
-            if name is not None and kf is not None and name in estimate.poses:
+            if kf is not None and name is not None and name in estimate.poses:
                 T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
                 T_object = self.grounding.unspun(name, estimate.poses[name], kf)
                 bounds = self.obstacles.get(name)
@@ -286,14 +296,11 @@ class SkillRunner:
                 self.loop.log.event(self.loop.t_s, "manipulation", f"{side} hand holds {name}",
                                     {"T_ee_object_xyz": list(attempt.in_hand[side][1].translation)})
 
-    def _grasped_object(self, schedule: Schedule, side: Side, k: int) -> tuple[str | None, Keyframe | None]:
-        """The object a closure at knot ``k`` takes (the reference of ``side``'s latest keyframe), and that keyframe."""
+    def _grasping_keyframe(self, schedule: Schedule, side: Side, k: int) -> Keyframe | None:
+        """``side``'s latest keyframe at knot ``k``: its reference is the object a closure there takes."""
         times = [kf.t_s for kf in schedule.keyframes[side]]
         before = [i for i, t in enumerate(times) if t <= schedule.knots[k].t_s + 1e-9]
-        if not before:
-            return None, None
-        kf = schedule.keyframes[side][before[-1]]
-        return kf.reference_object, kf
+        return schedule.keyframes[side][before[-1]] if before else None
 
     def _settle_grasps(self, schedule: Schedule, k: int, closed: dict[Side, bool], height_m: float) -> None:
         """After a demonstrated closure, hold still while the fingers close to contact (tactile on only)."""
@@ -342,8 +349,9 @@ class SkillRunner:
 def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]) -> np.ndarray:
     """(m, 26) rows from ``start`` to ``end``, linear except the arms given a joint path (resampled to m rows).
 
-    The hand of an arm on an approach path is shaped by the pre-grasp (its command reaches ``end`` where the
-    straight part begins): an opposed Revo2 thumb turned at the object pushes it away.
+    The hand of an arm on a path is shaped by the pre-grasp (its command reaches ``end`` where a straight
+    approach would begin): an opposed Revo2 thumb turned at the object pushes it away. A carrying hand's path
+    gets the same schedule (its closed command barely changes; the regulator holds the fingers at contact).
     """
     m = max([2, *(len(p) for p in paths.values())])
     rows = start + np.linspace(0.0, 1.0, m)[:, None] * (end - start)
@@ -357,12 +365,4 @@ def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]
     return rows
 
 
-HOLD_REACH_M = 0.06
-"""A closed hand whose palm centre is farther than this from an object's bounds does not hold it [m]."""
-RELEASE_S = 0.6
-"""Duration of the opening, and of the lift, of a hand released before a restart [s]."""
-RELEASE_LIFT_M = 0.08
-"""How far a released hand rises before a restart [m]."""
-PREGRASP_BACKOFFS_M = (APPROACH_M, APPROACH_M + 0.03, APPROACH_M + 0.06)
-"""Distances back along the palm normal from a grasp at which the robot's pre-grasp may be [m]."""
 __all__ = ["SkillRunner"]

@@ -108,7 +108,8 @@ def anchors(keyframes: list[Keyframe]) -> list[Anchor]:
     return out
 
 
-def _closed(kf: Keyframe) -> bool:
+def is_closed(kf: Keyframe) -> bool:
+    """Whether a keyframe's hand is closed: its motor commands sum to at least ``CLOSED_SUM``."""
     return sum(kf.motor_commands) >= CLOSED_SUM
 
 
@@ -118,10 +119,10 @@ def _held_still(keyframes: list[Keyframe], j: int, name: str) -> bool:
     Held: the hand closed at both and the object fixed relative to the EE; after carrying: it had moved
     since the hand closed (a grasp closing on the object at rest is not a carry yet).
     """
-    if not (_closed(keyframes[j - 1]) and _closed(keyframes[j]) and _relation_fixed(keyframes, j, name)):
+    if not (is_closed(keyframes[j - 1]) and is_closed(keyframes[j]) and _relation_fixed(keyframes, j, name)):
         return False
     i = j - 1
-    while i > 0 and _closed(keyframes[i - 1]):
+    while i > 0 and is_closed(keyframes[i - 1]):
         i -= 1
     first, now = _object_pose(keyframes[i], name), _object_pose(keyframes[j], name)
     return first is not None and now is not None and _moved(first, now)
@@ -186,5 +187,5 @@ def mirror_skill(skill: Skill) -> Skill:
     return skill.model_copy(update={"arms": arms, "steps": steps})
 
 
-__all__ = ["ARM_MIRROR_SIGNS", "CLOSED_SUM", "Anchor", "align_spin", "anchors", "mirror_skill", "reground",
-           "relative_pose"]
+__all__ = ["ARM_MIRROR_SIGNS", "CLOSED_SUM", "Anchor", "align_spin", "anchors", "is_closed", "mirror_skill",
+           "reground", "relative_pose"]

@@ -234,7 +234,9 @@ class SkillRunner:
               min_duration_s: float, height_m: float, paths: dict[Side, np.ndarray] | None = None) -> None:
         """One synchronised move of both arms and hands; an arm with a path in ``paths`` follows it."""
         st = self.loop.state
-        hands0 = {s: st.hands.get(s, np.zeros(6)) for s in Side}
+        # The hands move on from the last feed-forward, not from the regulated command: a path starting at the
+        # regulated (lower) command reads as the demonstration opening, which the regulator takes for a release.
+        hands0 = {s: self._feedforward.get(s, st.hands.get(s, np.zeros(6))) for s in Side}
         start = np.concatenate([st.arm[Side.LEFT], st.arm[Side.RIGHT], hands0[Side.LEFT], hands0[Side.RIGHT]])
         end_hands = {s: motors.get(s, hands0[s]) for s in Side}
         end = np.concatenate([targets[Side.LEFT], targets[Side.RIGHT], end_hands[Side.LEFT], end_hands[Side.RIGHT]])

@@ -3,11 +3,15 @@
 Per finger i: contact c_i = [f_n,i > tau_n]; the grasp is stable once sum c_i >= M. Then the contact stiffness
 kappa = mean(Δf_n,i / Δx_n,i) over contacting fingers, the grasp force f* = clip(alpha kappa + beta, f_min,
 f_max), and per finger f*_n,i = max(f*, ||f_t,i|| / (mu_i - delta)) (no slip under Coulomb friction). The
-thumb opposes the fingers, so by force balance it presses with their sum: its target is at least the sum of the
-contacting fingers' normal forces (:func:`opposed_targets`). Regulated to f* alone, an opposed thumb under three
-fingers at 8 N each read 16 N, was opened to its floor, and the paper cup slid out of the hand. The
 regulator acts on the hand motor commands after the demonstrated feed-forward closure: an integral law moves
 each contacting finger's motor by k_f (f*_n,i - f_n,i), at most ``band_units`` below the feed-forward command.
+
+The opposed thumb is the anchor the four fingers press against: it holds at its contact stop (below) and takes
+no part in the integral law. By force balance it carries the sum of the finger forces, part of it on its
+proximal link, where the Revo2 has no sensor, so its fingertip reading is not its share of the grip. Regulated
+to f* alone, a thumb under three fingers read 16 N, was opened to its floor, and the paper cup slid out;
+regulated to the sum of the finger forces, it read 11 N against 18 N, kept closing, and rolled the cup out of a
+still hand within 2 s (scripted Pour Water, ``docs/RUNTIME.md``).
 
 Closure to contact: a demonstrated closure is a human hand's finger angles, which do not close the Revo2 on the
 object (its fingers are shorter and stiffer: the paper cup needs about 1000 where the human angles give 680).
@@ -34,6 +38,8 @@ from praxis_cli.runtime.interface import TactileReading
 FINGER_MOTOR = (0, 2, 3, 4, 5)
 """Motor index (SDK order) that closes each finger (thumb, index, middle, ring, pinky); motor 1 is the thumb's
 metacarpal (ThumbAux), which the regulator leaves at its feed-forward value."""
+FORCE_REGULATED = np.array([False, True, True, True, True])
+"""Which fingers the integral force law moves (thumb, index, middle, ring, pinky): not the opposed thumb."""
 
 
 @dataclass(frozen=True)
@@ -103,14 +109,6 @@ def finger_targets(f_star: float, tangential_force_n: np.ndarray, config: Tactil
     """f*_n,i = max(f*, ||f_t,i|| / (mu_i - delta)) (5,) [N]."""
     ft = np.linalg.norm(np.asarray(tangential_force_n, float).reshape(5, 2), axis=1)
     return np.maximum(f_star, ft / (np.asarray(config.mu) - config.delta))
-
-
-def opposed_targets(targets_n: np.ndarray, normal_force_n: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """(5,) targets [N] with the thumb's (index 0) raised to the sum of the other contacting fingers' forces."""
-    out = np.asarray(targets_n, float).copy()
-    others = np.asarray(normal_force_n, float)[1:] * np.asarray(c, bool)[1:]
-    out[0] = max(out[0], float(others.sum()))
-    return out
 
 
 @dataclass
@@ -195,9 +193,8 @@ class TactileRegulator:
             return self._output(ff, False, c, 0.0, np.zeros(5))
         st.engaged = True
         f_star = grasp_force(st.kappa if st.kappa is not None else 0.0, c_cfg)
-        targets = opposed_targets(finger_targets(f_star, reading.tangential_force_n, c_cfg),
-                                  reading.normal_force_n, c)
-        error = np.where(c, targets - reading.normal_force_n, 0.0)
+        targets = finger_targets(f_star, reading.tangential_force_n, c_cfg)
+        error = np.where(c & FORCE_REGULATED, targets - reading.normal_force_n, 0.0)
         for finger, motor in enumerate(FINGER_MOTOR):
             seek[motor] += c_cfg.gain_units_per_n_s * error[finger] * dt
         self._offset(ff, seek)
@@ -260,13 +257,13 @@ def _motors(values: np.ndarray) -> np.ndarray:
 
 __all__ = [
     "FINGER_MOTOR",
+    "FORCE_REGULATED",
     "RegulatorState",
     "TactileConfig",
     "TactileOutput",
     "TactileRegulator",
     "contacts",
     "finger_targets",
-    "opposed_targets",
     "grasp_force",
     "stable",
     "stiffness",

@@ -41,6 +41,9 @@ class RunConfig:
         wrap_clearance_m: ... and how far back along its z (off the object) [m]. 0 since the palm no longer
             cuts into tall objects (``grasp_mapping.unrolled``): over 8 scripted Pour Water layouts 2 cm gave
             Avg. Len. 1.62 (the bottle slipped out, held by the fingertips), 0 gave 2.12.
+        reach_slack_m: A keyframe whose IK does not converge is still taken when the closest solution found
+            misses it by at most this [m] ...
+        reach_slack_deg: ... and this [deg]; the arm goes as near as it can (logged).
         instruction: Language instruction handed to the planner.
         calibration, tactile_config, safety, velocity, region, ik: Stage parameters.
     """
@@ -61,6 +64,8 @@ class RunConfig:
     straight_approach: bool = True
     wrap_shift_m: float = 0.04
     wrap_clearance_m: float = 0.0
+    reach_slack_m: float = 0.02
+    reach_slack_deg: float = 6.0
     instruction: str = "walk to the table and stop where the objects are within reach"
     calibration: CalibrationConfig = field(default_factory=CalibrationConfig)
     tactile_config: TactileConfig = field(default_factory=TactileConfig)

@@ -74,8 +74,10 @@ class KeyframeTargets:
         kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
         warm = _previous(attempt.solved[side], i)
         q0 = warm if warm is not None else self.loop.state.arm[side]
+        tried: list[IKResult] = []
         if anchor.object is None or anchor.T_object_ee is None:
             results = self._first_solution([kf.T_robot_ee.to_se3()], side, q0)
+            tried += results
         else:
             T_object = self._reference_pose(side, anchor.object, anchor.anchor_index, i, attempt, store, schedule)
             if T_object is None:
@@ -85,19 +87,37 @@ class KeyframeTargets:
             for spin in self._spins(key, attempt):
                 T_spun = T_object @ SE3.from_rpy_xyz((0.0, 0.0, spin), (0.0, 0.0, 0.0))
                 results = self._first_solution(self._candidates(schedule, side, i, attempt, T_spun), side, q0)
+                tried += results
                 if results[-1].success:
                     if spin != attempt.spins.get(key, 0.0):
                         attempt.spins[key] = spin
                         self.loop.log.event(self.loop.t_s, "manipulation", f"{side} grasps {anchor.object} turned "
                                             f"{np.rad2deg(spin):.0f} deg about its axis (keyframe {i} reachable)")
                     break
-        result = results[-1]
-        if not result.success:
-            first = results[0]
+        result = results[-1] if results[-1].success else self._near_reach(tried, side, i, kf.step)
+        if result is None:
+            first = tried[0]
             return (f"{side} keyframe {i} ({kf.step}) unreachable: IK did not converge, "
                     f"{1000 * first.position_error_m:.0f} mm / {np.rad2deg(first.rotation_error_rad):.0f} deg off")
         attempt.solved[side][i] = np.array(result.q)
         return ""
+
+    def _near_reach(self, tried: list[IKResult], side: Side, i: int, step: str) -> IKResult | None:
+        """The closest of the unconverged solutions if it lies within the configured reach slack, else None.
+
+        The arm goes as near as it can: a keyframe 4-16 mm out of reach (a layout at the edge of the G1's
+        workspace) had failed its step outright.
+        """
+        c = self.config
+        ok = [r for r in tried if r.position_error_m <= c.reach_slack_m
+              and r.rotation_error_rad <= np.deg2rad(c.reach_slack_deg)]
+        if not ok:
+            return None
+        best = min(ok, key=lambda r: r.position_error_m + 0.1 * r.rotation_error_rad)
+        self.loop.log.event(self.loop.t_s, "manipulation",
+                            f"{side} keyframe {i} ({step}) reached within {1000 * best.position_error_m:.0f} mm / "
+                            f"{np.rad2deg(best.rotation_error_rad):.1f} deg")
+        return best
 
     def _spins(self, key: tuple[Side, str], attempt: AttemptState) -> list[float]:
         """Turns [rad] about a round object's axis to re-ground a keyframe with: the chosen one, then others.

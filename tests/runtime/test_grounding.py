@@ -1,8 +1,9 @@
-"""Keyframe targets (runtime/grounding.py): the spins tried on round objects."""
+"""Keyframe targets (runtime/grounding.py): the spins tried on round objects, near reach."""
 
 import numpy as np
 
 from praxis_cli.geometry import SE3, Side
+from praxis_cli.kinematics import IKResult
 from praxis_cli.runtime.attempt import AttemptState
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
@@ -27,3 +28,30 @@ def test_no_other_spin_for_a_shaped_object_or_a_hand_holding_the_round_one():
     assert t._spins((Side.LEFT, "box"), AttemptState()) == [0.0]
     holding = AttemptState(in_hand={Side.LEFT: ("cup", SE3.identity())})
     assert t._spins((Side.LEFT, "cup"), holding) == [0.0]
+
+
+class _Log:
+    def __init__(self) -> None:
+        self.events: list[str] = []
+
+    def event(self, t_s: float, stage: str, text: str, data: object = None) -> None:
+        self.events.append(text)
+
+
+class _Loop:
+    def __init__(self) -> None:
+        self.t_s, self.log = 0.0, _Log()
+
+
+def _ik(position_mm: float, rotation_deg: float) -> IKResult:
+    q = np.full(7, position_mm)
+    return IKResult(False, q, position_mm / 1000.0, float(np.deg2rad(rotation_deg)), 100, 3)
+
+
+def test_near_reach_takes_the_closest_unconverged_solution_within_the_slack_and_logs_it():
+    loop = _Loop()
+    t = KeyframeTargets(loop, RunConfig(reach_slack_m=0.01, reach_slack_deg=5.0), None, {})  # type: ignore[arg-type]
+    best = t._near_reach([_ik(14.8, 0.4), _ik(6.2, 0.1), _ik(3.4, 0.2), _ik(2.0, 8.0)], Side.RIGHT, 3, "pick cup")
+    assert best is not None and best.position_error_m == 0.0034  # 2 mm at 8 deg is outside the slack
+    assert loop.log.events == ["right keyframe 3 (pick cup) reached within 3 mm / 0.2 deg"]
+    assert t._near_reach([_ik(14.8, 0.4), _ik(12.0, 1.0)], Side.RIGHT, 3, "pick cup") is None

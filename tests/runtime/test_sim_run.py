@@ -30,10 +30,12 @@ def test_sim_walks_3m_calibrates_and_lowers_the_pelvis_for_reach():
     assert any("below the demonstrated height" in e[2] for e in result.events)
 
 
-def test_sim_without_calibration_fails_with_an_unreachable_keyframe():
+def test_sim_without_calibration_fails_the_first_step():
+    """With the pelvis at its standing height the pick keyframes lie 2.5-7 mm out of reach: the arm goes as near
+    as it can (``RunConfig.reach_slack_m``) and the pick fails."""
     result = _sim_run("hand_over", RunConfig(navigate=False, calibrate=False, max_retries=0))
-    assert not result.success
-    assert any("IK did not converge" in s.detail for s in result.steps)
+    assert not result.success and not result.steps[2].success, result.steps[2]
+    assert result.steps[2].detail.startswith("cup ")
 
 
 @pytest.mark.slow

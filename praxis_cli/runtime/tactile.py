@@ -6,12 +6,13 @@ f_max), and per finger f*_n,i = max(f*, ||f_t,i|| / (mu_i - delta)) (no slip und
 regulator acts on the hand motor commands after the demonstrated feed-forward closure: an integral law moves
 each contacting finger's motor by k_f (f*_n,i - f_n,i), at most ``band_units`` below the feed-forward command.
 
-The opposed thumb is the anchor the four fingers press against: it holds at its contact stop (below) and takes
-no part in the integral law. By force balance it carries the sum of the finger forces, part of it on its
-proximal link, where the Revo2 has no sensor, so its fingertip reading is not its share of the grip. Regulated
-to f* alone, a thumb under three fingers read 16 N, was opened to its floor, and the paper cup slid out;
-regulated to the sum of the finger forces, it read 11 N against 18 N, kept closing, and rolled the cup out of a
-still hand within 2 s (scripted Pour Water, ``docs/RUNTIME.md``).
+The opposed thumb is the anchor the four fingers press against: the integral law only closes it (toward f*),
+never opens it below its contact stop (below). By force balance it carries the sum of the finger forces, part
+of it on its proximal link, where the Revo2 has no sensor, so its fingertip reading is not its share of the
+grip. Regulated to f* both ways, a thumb under three fingers read 16 N, was opened to its floor, and the paper
+cup slid out; regulated to the sum of the finger forces, it read 11 N against 18 N, kept closing, and rolled
+the cup out of a still hand within 2 s; held at its stop, a thumb that had touched the bottle while still
+open stayed open at 1 N (scripted Pour Water, ``docs/RUNTIME.md``).
 
 Closure to contact: a demonstrated closure is a human hand's finger angles, which do not close the Revo2 on the
 object (its fingers are shorter and stiffer: the paper cup needs about 1000 where the human angles give 680).
@@ -38,8 +39,8 @@ from praxis_cli.runtime.interface import TactileReading
 FINGER_MOTOR = (0, 2, 3, 4, 5)
 """Motor index (SDK order) that closes each finger (thumb, index, middle, ring, pinky); motor 1 is the thumb's
 metacarpal (ThumbAux), which the regulator leaves at its feed-forward value."""
-FORCE_REGULATED = np.array([False, True, True, True, True])
-"""Which fingers the integral force law moves (thumb, index, middle, ring, pinky): not the opposed thumb."""
+CLOSE_ONLY = np.array([True, False, False, False, False])
+"""Fingers (thumb, index, middle, ring, pinky) the integral force law only closes: the opposed thumb."""
 
 
 @dataclass(frozen=True)
@@ -194,7 +195,8 @@ class TactileRegulator:
         st.engaged = True
         f_star = grasp_force(st.kappa if st.kappa is not None else 0.0, c_cfg)
         targets = finger_targets(f_star, reading.tangential_force_n, c_cfg)
-        error = np.where(c & FORCE_REGULATED, targets - reading.normal_force_n, 0.0)
+        error = np.where(c, targets - reading.normal_force_n, 0.0)
+        error = np.where(CLOSE_ONLY, np.maximum(error, 0.0), error)
         for finger, motor in enumerate(FINGER_MOTOR):
             seek[motor] += c_cfg.gain_units_per_n_s * error[finger] * dt
         self._offset(ff, seek)
@@ -257,7 +259,7 @@ def _motors(values: np.ndarray) -> np.ndarray:
 
 __all__ = [
     "FINGER_MOTOR",
-    "FORCE_REGULATED",
+    "CLOSE_ONLY",
     "RegulatorState",
     "TactileConfig",
     "TactileOutput",

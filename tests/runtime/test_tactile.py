@@ -25,15 +25,17 @@ def test_formulas():
     assert targets == pytest.approx([2.0, 5.0, 2.0, 2.0, 2.0])
 
 
-def test_the_opposed_thumb_holds_at_its_contact_stop_while_the_fingers_squeeze():
-    """Fingers under their target close; the thumb, far over it (it balances them), neither opens nor closes."""
-    reg = TactileRegulator(TactileConfig(min_contacts=2, f_min=3.0, f_max=3.0, contact_margin_units=50.0))
-    reading = TactileReading(np.array([16.0, 1.0, 1.0, 1.0, 0.0]), np.zeros((5, 2)), np.full(5, 1e-4))
+def test_the_opposed_thumb_closes_toward_the_target_but_never_opens_below_its_contact_stop():
+    """Over the target (it balances the fingers) the thumb stays at its stop; under it, it closes."""
+    cfg = TactileConfig(min_contacts=2, f_min=3.0, f_max=3.0, contact_margin_units=50.0)
     measured = np.full(6, 400.0)
-    outs = [reg.step(np.full(6, 700.0), reading, closed=True, dt=0.02, measured=measured) for _ in range(20)]
-    assert all(o.motors[0] == 450 for o in outs)  # thumb pinned 50 past where it touched
-    assert outs[-1].motors[2] > 450 and outs[-1].motors[2] == outs[-1].motors[3] == outs[-1].motors[4]
-    assert outs[-1].engaged and outs[-1].motors[1] == 700
+    for thumb_n, closes in ((16.0, False), (1.0, True)):
+        reg = TactileRegulator(cfg)
+        reading = TactileReading(np.array([thumb_n, 1.0, 1.0, 1.0, 0.0]), np.zeros((5, 2)), np.full(5, 1e-4))
+        outs = [reg.step(np.full(6, 700.0), reading, closed=True, dt=0.02, measured=measured) for _ in range(20)]
+        assert bool(outs[-1].motors[0] > 450) == closes and min(o.motors[0] for o in outs) >= 450
+        assert outs[-1].motors[2] > 450 and outs[-1].motors[2] == outs[-1].motors[3] == outs[-1].motors[4]
+        assert outs[-1].engaged and outs[-1].motors[1] == 700
 
 
 def test_regulator_squeezes_until_target_and_resets_on_open():

@@ -135,6 +135,7 @@ class SkillRunner:
                                 {"reason": decision.reason})
             if decision.verdict is Verdict.FAILURE:
                 return AttemptOutcome(k, k, decision.reason)
+            self._track_holds(schedule, k, attempt)
         return AttemptOutcome(len(schedule.knots), None)
 
     # --- motion --------------------------------------------------------------------------------------
@@ -297,6 +298,26 @@ class SkillRunner:
                 attempt.in_hand[side] = (name, T_ee.inverse() @ T_object)
                 self.loop.log.event(self.loop.t_s, "manipulation", f"{side} hand holds {name}",
                                     {"T_ee_object_xyz": list(attempt.in_hand[side][1].translation)})
+
+    def _track_holds(self, schedule: Schedule, k: int, attempt: AttemptState) -> None:
+        """After a verified knot, measure again what each closed hand holds: the grasp as it is now.
+
+        The next knot's targets put the held object where the demonstration had it through this grasp, and
+        the verifier compares against it (a drop or a slip beyond its tolerance between two knots still
+        fails). Closed 8.5 cm along the fingers, the Revo2 drew the bottle 4 cm toward the palm and turned it
+        15 deg while lifting and pouring; replayed through the grasp measured at the closure, the bottle came
+        down on the table 2 cm early, tilted, and jammed in the hand.
+        """
+        estimate = self.loop.fresh_estimate(0.5)
+        for side, (name, T_ee_object) in list(attempt.in_hand.items()):
+            kf = self._grasping_keyframe(schedule, side, k)
+            if name not in estimate.poses or kf is None:
+                continue
+            T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
+            attempt.in_hand[side] = (name, T_ee.inverse() @ self.grounding.unspun(name, estimate.poses[name], kf))
+            moved_m, turned_rad = attempt.in_hand[side][1].distance_to(T_ee_object)
+            self.loop.log.event(self.loop.t_s, "manipulation", f"{side} hold of {name}: {1000 * moved_m:.0f} mm / "
+                                f"{np.rad2deg(turned_rad):.0f} deg since it was last measured")
 
     def _grasping_keyframe(self, schedule: Schedule, side: Side, k: int) -> Keyframe | None:
         """``side``'s latest keyframe at knot ``k``: its reference is the object a closure there takes."""

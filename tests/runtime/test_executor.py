@@ -9,6 +9,7 @@ from praxis_cli.perception.objects.oracle import OracleConfig, OracleEstimator
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.executor import Executor
 from praxis_cli.runtime.interface import StartPose
+from praxis_cli.runtime.log import NullRunLog
 from praxis_cli.runtime.navigation import TargetSeekingPlanner
 from praxis_cli.runtime.verifier import AlwaysSucceeds, Decision, Expectation, GeometricVerifier, Verdict, VerifierQuery
 from praxis_cli.schema import Pose
@@ -29,13 +30,23 @@ class ScriptedVerifier:
         return Decision(Verdict.FAILURE if len(self.calls) in self.fail_calls else Verdict.SUCCESS, "scripted")
 
 
-def _run(verifier, config, start=StartPose(), tactile=True, task_name="hand_over"):  # noqa: B008 - frozen
+class EventLog(NullRunLog):
+    """Keeps the text of every logged event."""
+
+    def __init__(self):
+        self.texts = []
+
+    def event(self, t_s, stage, text, data=None):
+        self.texts.append(text)
+
+
+def _run(verifier, config, start=StartPose(), tactile=True, task_name="hand_over", log=None):  # noqa: B008
     task = get_task(task_name)
     backend = GraspingFake(task.default_layout().poses, start, tactile=tactile)
     backend.connect()
     perception = OracleEstimator(backend.object_poses, EXACT)
-    result = Executor(backend, perception, TargetSeekingPlanner(), verifier, config).run([task_skill(task_name)])
-    return result, backend
+    executor = Executor(backend, perception, TargetSeekingPlanner(), verifier, config, log=log)
+    return executor.run([task_skill(task_name)]), backend
 
 
 @pytest.fixture(scope="module")
@@ -168,3 +179,14 @@ def test_a_cup_left_on_the_table_fails_the_step_even_without_demonstrated_holds(
     )
     pick = next(s for s in result.steps if s.name == "pick cup")
     assert not pick.success and "left at its resting pose" in pick.detail, pick
+
+
+def test_each_verified_knot_measures_the_holds_again():
+    log = EventLog()
+    _run(AlwaysSucceeds(), RunConfig(navigate=False, calibrate=False), task_name="pour_water", log=log)
+    first = log.texts[:next(i for i, t in enumerate(log.texts) if t.startswith("retry"))]  # the first attempt
+    verified = [i for i, t in enumerate(first) if t.startswith("keyframe ") and t.endswith(": success")]
+    tracked = [i for i, t in enumerate(first) if t.startswith(("left hold of cup:", "right hold of bottle:"))]
+    holding = [i for i in verified if i > first.index("left hand holds cup")]
+    assert [i + 1 for i in holding] == [i for i in tracked if first[i].startswith("left")]  # right after each
+    assert any(first[i].startswith("right hold of bottle:") for i in tracked)

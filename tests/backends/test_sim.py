@@ -7,6 +7,7 @@ import pytest
 
 from praxis_cli.backends import MujocoSimBackend, SimOptions, scaled_intrinsics
 from praxis_cli.backends.limits import arm_joints, motor_joint_names
+from praxis_cli.errors import InvalidInputError
 from praxis_cli.geometry import Side
 from praxis_cli.recording import Intrinsics
 from praxis_cli.runtime.interface import BaseCommand, Command
@@ -62,6 +63,33 @@ def test_lifted_cup_stays_upright():
         assert np.count_nonzero(b.observe().tactile[Side.RIGHT].normal_force_n > 0.5) >= 2
         assert max(tilts) < 15.0, tilts
         assert _warnings(b) == {}
+
+
+def _held_still_creep_deg(**options) -> float:
+    """How far [deg] the lifted cup turns in 3 s of a still, closed hand (the scripted grasp of the test above)."""
+    waypoints = cup_grasp_waypoints(TASK.default_layout())
+    with _sim(**options) as b:
+        close_on_cup(b, waypoints)
+        move_arm(b, Side.RIGHT, waypoints[2], waypoints[3], 0.75)
+        hold(b, 0.5)
+        before = b.object_poses()["cup"].rotation
+        hold(b, 3.0)
+        return float(np.rad2deg(np.linalg.norm((before.inverse() @ b.object_poses()["cup"].rotation).log())))
+
+
+def test_a_held_cup_does_not_creep_in_a_still_hand():
+    """With MuJoCo's default impratio of 1 the soft friction lets a held object turn slowly about its contacts."""
+    assert _held_still_creep_deg() < 0.5
+    assert _held_still_creep_deg(friction_impratio=1.0) > 2.0  # 4 deg (docs/SIMULATOR.md, "Friction")
+    with pytest.raises(InvalidInputError, match="friction_impratio is 0.5, expected a ratio >= 1"):
+        SimOptions(friction_impratio=0.5)
+
+
+def test_the_liquid_is_frictionless():
+    with MujocoSimBackend(get_task("pour_water"), options=SimOptions(intrinsics=SMALL)) as b:
+        m = b.model
+        liquid = [g for g in range(m.ngeom) if "_liquid_" in m.body(m.geom_bodyid[g]).name]
+        assert len(liquid) == 30 and all(m.geom_condim[g] == 1 and m.geom_priority[g] == 2 for g in liquid)
 
 
 ARM_Q = np.array([-0.3, -0.5, 0.3, 0.0, 0.0, 0.0, 0.0])

@@ -30,12 +30,12 @@ def test_sim_walks_3m_calibrates_and_lowers_the_pelvis_for_reach():
     assert any("below the demonstrated height" in e[2] for e in result.events)
 
 
-def test_sim_without_calibration_fails_the_first_step():
-    """With the pelvis at its standing height the pick keyframes lie 2.5-7 mm out of reach: the arm goes as near
-    as it can (``RunConfig.reach_slack_m``) and the pick fails."""
+def test_sim_without_calibration_fails_with_an_unreachable_keyframe():
+    """At its standing height the pelvis is 14 cm above the demonstrated one: the pick keyframes lie 2.5-7 mm out
+    of reach (the arm goes as near as it can, ``RunConfig.reach_slack_m``), the hand-over's 6 cm."""
     result = _sim_run("hand_over", RunConfig(navigate=False, calibrate=False, max_retries=0))
-    assert not result.success and not result.steps[2].success, result.steps[2]
-    assert result.steps[2].detail.startswith("cup ")
+    failed = next(s for s in result.steps if not s.success)
+    assert not result.success and "unreachable: IK did not converge" in failed.detail, failed
 
 
 @pytest.mark.slow

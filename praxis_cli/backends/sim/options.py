@@ -37,6 +37,9 @@ class SimOptions:
         shadows: Render shadows and reflections (about 3x slower on CPU renderers).
         depth_range_m: (min, max) valid depth [m]; outside it depth reads 0 (the D435i's min-Z and range).
         physics_timestep_s: MuJoCo time step [s]; a 50 Hz tick is ``round(0.02 / timestep)`` steps.
+        friction_impratio: MuJoCo ``impratio``, the frictional-to-normal constraint impedance ratio of the
+            elliptic cones. At MuJoCo's default of 1 friction is soft and a held object creeps in a still hand
+            (docs/SIMULATOR.md, "Friction").
         initial_left_arm_q: Left arm posture at reset [rad] (the right one mirrored): forearms raised 45 deg,
             so that no hand starts inside an object on the table (at zero the fingertips reach 0.42 m forward,
             into Pour Water's bottle).
@@ -50,6 +53,7 @@ class SimOptions:
     shadows: bool = False
     depth_range_m: tuple[float, float] = (0.1, 6.0)
     physics_timestep_s: float = 0.002
+    friction_impratio: float = 100.0
     initial_left_arm_q: tuple[float, ...] = (0.0, 0.25, 0.0, -0.8, 0.0, 0.0, 0.0)
 
     def initial_arm_q(self, side: Side) -> tuple[float, ...]:
@@ -63,6 +67,8 @@ class SimOptions:
         lo, hi = self.depth_range_m
         if not 0.0 <= lo < hi:
             raise InvalidInputError(f"depth_range_m is {self.depth_range_m}, expected 0 <= min < max")
+        if not self.friction_impratio >= 1.0:
+            raise InvalidInputError(f"friction_impratio is {self.friction_impratio}, expected a ratio >= 1")
 
     def compensates_gravity(self, kinematic_base: bool) -> bool:
         """Whether the arms get body gravity compensation under a base that is ``kinematic_base``.

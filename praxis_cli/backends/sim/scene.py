@@ -33,6 +33,8 @@ PAD_SOLIMP = (0.9, 0.99, 0.004, 0.5, 2.0)
 """Pad impedance: stiffens from 0.9 to 0.99 over 4 mm of penetration (a compliant silicone tip)."""
 HAND_FRICTION = (1.0, 0.01, 0.0002)
 """Friction of the palm and proximal phalanges."""
+LIQUID_PRIORITY = 2
+"""Contact priority of the liquid spheres: their frictionless contact (condim 1) wins over every other geom's."""
 
 _PREFIX = "praxis_robot:"
 
@@ -49,6 +51,8 @@ _LEG_LINK_SUFFIXES = (
 def build_sim_spec(task: TaskDefinition, layout: Layout, options: SimOptions):  # noqa: ANN201
     """The task scene with the robot, actuators, pads and head camera, as an uncompiled ``MjSpec``."""
     spec = build_scene(task, layout)
+    spec.option.impratio = options.friction_impratio
+    _frictionless_liquid(spec)
     robot = _robot_spec(options)
     spec.attach(robot, frame=spec.worldbody.add_frame(), prefix=_PREFIX)
     _strip_prefix(spec)
@@ -59,6 +63,18 @@ def build_sim_spec(task: TaskDefinition, layout: Layout, options: SimOptions):  
     spec.visual.global_.offwidth = max(640, options.intrinsics.width)
     spec.visual.global_.offheight = max(480, options.intrinsics.height)
     return spec
+
+
+def _frictionless_liquid(spec) -> None:  # noqa: ANN001
+    """Liquid spheres touch without friction (condim 1, ``LIQUID_PRIORITY``), as water nearly does.
+
+    Their friction rows also made a stiff friction constraint (``SimOptions.friction_impratio``) expensive:
+    at impratio 100 Pour Water ran 4x slower with them and as fast as at 1 without.
+    """
+    for body in spec.bodies:
+        if "_liquid_" in body.name:
+            for geom in body.geoms:
+                geom.condim, geom.priority = 1, LIQUID_PRIORITY
 
 
 def _strip_prefix(spec) -> None:  # noqa: ANN001

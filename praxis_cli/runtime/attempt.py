@@ -49,7 +49,7 @@ class AttemptState:
         in_hand: Side -> (object, measured ``T_ee_object``) of what that hand holds now (set after its closure).
         knot_ee: Side -> EE target of the knot being planned (for objects the other hand carries).
         spins: (side, round object) -> the turn about the object's axis [rad] that side's keyframes on it are
-            re-grounded with (``manipulation.SkillRunner._spins``).
+            re-grounded with (``grounding.KeyframeTargets._spins``).
     """
 
     grounded: dict[tuple[Side, int], SE3] = field(default_factory=dict)

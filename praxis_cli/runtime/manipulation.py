@@ -290,8 +290,7 @@ class SkillRunner:
             name = None if kf is None else kf.reference_object
             estimate = self.loop.fresh_estimate(0.5)
             if kf is not None and name is not None and name in estimate.poses:
-                T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
-                T_object = self.grounding.unspun(name, estimate.poses[name], kf)
+                T_ee, T_object = self._hand_and_object(side, name, kf, estimate.poses[name])
                 bounds = self.obstacles.get(name)
                 if bounds is not None and palm_distance(T_ee, T_object, bounds) > HOLD_REACH_M:
                     continue  # a hand curled away from the object (a person's relaxed hand) holds nothing
@@ -306,18 +305,23 @@ class SkillRunner:
         the verifier compares against it (a drop or a slip beyond its tolerance between two knots still
         fails). Closed 8.5 cm along the fingers, the Revo2 drew the bottle 4 cm toward the palm and turned it
         15 deg while lifting and pouring; replayed through the grasp measured at the closure, the bottle came
-        down on the table 2 cm early, tilted, and jammed in the hand.
+        down on the table early (held 1-2 cm deeper and about 10 deg over than measured), tilted, and jammed.
         """
         estimate = self.loop.fresh_estimate(0.5)
         for side, (name, T_ee_object) in list(attempt.in_hand.items()):
             kf = self._grasping_keyframe(schedule, side, k)
             if name not in estimate.poses or kf is None:
                 continue
-            T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
-            attempt.in_hand[side] = (name, T_ee.inverse() @ self.grounding.unspun(name, estimate.poses[name], kf))
+            T_ee, T_object = self._hand_and_object(side, name, kf, estimate.poses[name])
+            attempt.in_hand[side] = (name, T_ee.inverse() @ T_object)
             moved_m, turned_rad = attempt.in_hand[side][1].distance_to(T_ee_object)
             self.loop.log.event(self.loop.t_s, "manipulation", f"{side} hold of {name}: {1000 * moved_m:.0f} mm / "
                                 f"{np.rad2deg(turned_rad):.0f} deg since it was last measured")
+
+    def _hand_and_object(self, side: Side, name: str, kf: Keyframe, T_estimate: SE3) -> tuple[SE3, SE3]:
+        """The measured EE pose of ``side`` and the object's estimate at the spin it had at ``kf`` (robot frame)."""
+        T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
+        return T_ee, self.grounding.unspun(name, T_estimate, kf)
 
     def _grasping_keyframe(self, schedule: Schedule, side: Side, k: int) -> Keyframe | None:
         """``side``'s latest keyframe at knot ``k``: its reference is the object a closure there takes."""

@@ -69,7 +69,8 @@ def _frictionless_liquid(spec) -> None:  # noqa: ANN001
     """Liquid spheres touch without friction (condim 1, ``LIQUID_PRIORITY``), as water nearly does.
 
     Their friction rows also made a stiff friction constraint (``SimOptions.friction_impratio``) expensive:
-    at impratio 100 Pour Water ran 4x slower with them and as fast as at 1 without.
+    with them, Pour Water ran 4x slower at impratio 100 than at 1; without them it runs at 100 about as fast as
+    it did at 1 with them.
     """
     for body in spec.bodies:
         if "_liquid_" in body.name:

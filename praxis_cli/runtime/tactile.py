@@ -2,7 +2,8 @@
 
 Per finger i: contact c_i = [f_n,i > tau_n]; the grasp is stable once sum c_i >= M. Then the contact stiffness
 kappa = mean(Δf_n,i / Δx_n,i) over contacting fingers, the grasp force f* = clip(alpha kappa + beta, f_min,
-f_max), and per finger f*_n,i = max(f*, ||f_t,i|| / (mu_i - delta)) (no slip under Coulomb friction). The
+f_max), and per finger f*_n,i = min(max(f*, ||f_t,i|| / (mu_i - delta)), f_finger_max) (no slip under Coulomb
+friction, up to a ceiling: see below). The
 regulator acts on the hand motor commands after the demonstrated feed-forward closure: an integral law moves
 each contacting finger's motor by k_f (f*_n,i - f_n,i), at most ``band_units`` below the feed-forward command.
 
@@ -14,6 +15,11 @@ cup slid out; regulated to the sum of the finger forces, it read 11 N against 18
 the cup out of a still hand within 2 s; held at its stop, a thumb that had touched the bottle while still
 open stayed open at 1 N (scripted Pour Water, ``docs/RUNTIME.md``).
 
+The ceiling: a curled Revo2 finger pressing on a round object reads part of its own squeeze as tangential
+force, so an unbounded slip condition feeds back on itself. Carrying Pour Water's bottle, a pinky's tangential
+reading rose from 6 to 15 N while the regulator closed it from 510 to 900 units; the squeeze turned the bottle
+30 deg in the hand and the place failed (scripted trials 2 and 4; both place it with the ceiling).
+
 Closure to contact: a demonstrated closure is a human hand's finger angles, which do not close the Revo2 on the
 object (its fingers are shorter and stiffer: the paper cup needs about 1000 where the human angles give 680).
 While the grasp is held, a finger without contact keeps closing at ``seek_units_per_s`` until it touches
@@ -22,7 +28,11 @@ While the grasp is held, a finger without contact keeps closing at ``seek_units_
 Contact stop: a finger stops where it touches. At its first contact (while closing or held) the finger's
 command is pinned ``contact_margin_units`` past its measured position there (its *cap*), and from then on the
 regulator moves the cap, not the feed-forward: the integral law above once the grasp is stable, at most
-``band_units`` below the contact position; re-seeking at ``seek_units_per_s`` if contact is lost. A human
+``band_units`` below and ``close_band_units`` above the contact position; re-seeking at ``seek_units_per_s``
+if contact is lost. The upper bound stops a wind-up: a pinky at the edge of a cup read 4 N against 8 N, the law
+closed it to 1000 under the cup's floor, and opening there flung the cup off the table (Pour Water, place cup).
+The thumb is exempt: its proximal link jams against a wrapped bottle with the flexion near 0 whatever it is
+commanded, and commanded less, it yields and the bottle turns in the hand during the pour. A human
 closure carried on past the contact point would otherwise squeeze the Revo2 fingers at full effort (40 N
 pinches tip a 10 g paper cup over in simulation). The cap is dropped when the demonstrated command opens
 more than twice the margin below the highest command it gave since the contact (a release).
@@ -41,6 +51,8 @@ FINGER_MOTOR = (0, 2, 3, 4, 5)
 metacarpal (ThumbAux), which the regulator leaves at its feed-forward value."""
 CLOSE_ONLY = np.array([True, False, False, False, False])
 """Fingers (thumb, index, middle, ring, pinky) the integral force law only closes: the opposed thumb."""
+_THUMB_FLEXION = np.array([True, False, False, False, False, False])
+"""The motor (SDK order) of the opposed thumb's flexion."""
 
 
 @dataclass(frozen=True)
@@ -54,10 +66,12 @@ class TactileConfig:
         beta: Offset [N].
         f_min: Lower bound of the grasp force [N].
         f_max: Upper bound of the grasp force [N].
+        f_finger_max: Ceiling of a finger's target normal force (the slip condition included) [N].
         mu: (5,) friction coefficient per finger.
         delta: Friction safety margin (0 < delta < mu).
         gain_units_per_n_s: Integral gain from force error to motor command [units / (N s)].
         band_units: Largest opening below the feed-forward motor command [units].
+        close_band_units: Largest closing past a finger's position at first contact [units] (anti-windup).
         seek_units_per_s: Closing speed of a finger without contact while the grasp is held [units/s].
         min_indentation_change_m: Smallest Δx used in a stiffness sample [m].
         contact_margin_units: How far past its position at first contact a finger is commanded [units].
@@ -69,10 +83,12 @@ class TactileConfig:
     beta: float = 1.0
     f_min: float = 3.0
     f_max: float = 8.0
+    f_finger_max: float = 12.0
     mu: tuple[float, ...] = (0.8, 0.8, 0.8, 0.8, 0.8)
     delta: float = 0.2
     gain_units_per_n_s: float = 60.0
     band_units: float = 100.0
+    close_band_units: float = 250.0
     seek_units_per_s: float = 800.0
     min_indentation_change_m: float = 1e-5
     contact_margin_units: float = 50.0
@@ -107,9 +123,9 @@ def grasp_force(kappa: float, config: TactileConfig) -> float:
 
 
 def finger_targets(f_star: float, tangential_force_n: np.ndarray, config: TactileConfig) -> np.ndarray:
-    """f*_n,i = max(f*, ||f_t,i|| / (mu_i - delta)) (5,) [N]."""
+    """f*_n,i = min(max(f*, ||f_t,i|| / (mu_i - delta)), f_finger_max) (5,) [N]."""
     ft = np.linalg.norm(np.asarray(tangential_force_n, float).reshape(5, 2), axis=1)
-    return np.maximum(f_star, ft / (np.asarray(config.mu) - config.delta))
+    return np.minimum(np.maximum(f_star, ft / (np.asarray(config.mu) - config.delta)), config.f_finger_max)
 
 
 @dataclass
@@ -231,10 +247,15 @@ class TactileRegulator:
                 st.peak_ff_units[motor] = ff[motor]
 
     def _move_caps(self, change: np.ndarray) -> None:
-        """Add ``change`` (6,) to the caps, kept between ``band_units`` below the contact and full closure."""
-        st = self.state
+        """Add ``change`` (6,) to the caps, each kept near its finger's contact position.
+
+        Within ``band_units`` below and ``close_band_units`` above it (and 0..1000); the opposed thumb, the anchor
+        the fingers press against, may close fully.
+        """
+        st, c = self.state, self.config
         pinned = ~np.isnan(st.cap_units)
-        moved = np.clip(st.cap_units + change, st.contact_units - self.config.band_units, 1000.0)
+        upper = np.where(_THUMB_FLEXION, 1000.0, np.minimum(st.contact_units + c.close_band_units, 1000.0))
+        moved = np.clip(st.cap_units + change, st.contact_units - c.band_units, upper)
         st.cap_units = np.where(pinned, moved, np.nan)
 
     def _offset(self, feedforward: np.ndarray, change: np.ndarray) -> None:

@@ -25,6 +25,13 @@ def test_formulas():
     assert targets == pytest.approx([2.0, 5.0, 2.0, 2.0, 2.0])
 
 
+def test_a_fingers_slip_target_stops_at_the_ceiling():
+    """The slip condition ||f_t|| / (mu - delta) holds up to ``f_finger_max``, never past it."""
+    cfg = TactileConfig(f_max=8.0, f_finger_max=12.0, mu=(0.8,) * 5, delta=0.2)
+    ft = np.array([[3.0, 0.0], [6.0, 0.0], [9.0, 0.0], [0.0, 15.0], [0.0, 0.0]])
+    assert finger_targets(8.0, ft, cfg) == pytest.approx([8.0, 10.0, 12.0, 12.0, 8.0])
+
+
 def test_the_opposed_thumb_closes_toward_the_target_but_never_opens_below_its_contact_stop():
     """Over the target (it balances the fingers) the thumb stays at its stop; under it, it closes."""
     cfg = TactileConfig(min_contacts=2, f_min=3.0, f_max=3.0, contact_margin_units=50.0)
@@ -77,3 +84,16 @@ def test_open_hand_is_not_regulated():
     reg = TactileRegulator()
     out = reg.step(np.full(6, 300.0), TactileReading.zero(), closed=False, dt=0.02)
     assert not out.engaged and out.motors.tolist() == [300] * 6
+
+
+def test_a_pressed_finger_closes_at_most_the_close_band_past_its_contact_but_the_thumb_may_close_fully():
+    """Anti-windup: a finger that never reaches its target (at the object's edge) stops 250 units past contact."""
+    cfg = TactileConfig(min_contacts=2, f_min=8.0, f_max=8.0, contact_margin_units=50.0, close_band_units=250.0)
+    reg = TactileRegulator(cfg)
+    weak = TactileReading(np.array([1.0, 1.0, 1.0, 1.0, 1.0]), np.zeros((5, 2)), np.full(5, 1e-4))
+    measured = np.full(6, 300.0)
+    out = None
+    for _ in range(400):  # 8 s at 7 N short: the integral law alone would reach 1000
+        out = reg.step(np.full(6, 700.0), weak, closed=True, dt=0.02, measured=measured)
+    assert out.engaged and out.motors[[2, 3, 4, 5]].tolist() == [550] * 4
+    assert out.motors[0] == 1000

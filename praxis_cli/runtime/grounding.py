@@ -13,7 +13,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from praxis_cli.geometry import SE3, Side
+from praxis_cli.geometry import SE3, Side, interpolate
 from praxis_cli.kinematics import ArmKinematics, IKResult
 from praxis_cli.runtime.attempt import AttemptState
 from praxis_cli.runtime.clearance import ObjectBounds
@@ -27,6 +27,10 @@ from praxis_cli.schema import Keyframe
 
 SPIN_TRIES_DEG = (15, -15, 30, -30, 45, -45, 60, -60, 90, -90)
 """Turns about a round object's axis tried for a keyframe out of reach at the demonstrated spin [deg]."""
+HELD_SPINS_DEG = (15, -15, 30, -30, 45, -45)
+"""Turns about a held round object's axis tried when the object-centric target is out of reach [deg]."""
+HELD_TILT_SHARES = (0.25, 0.5)
+"""Shares of the way from the object-centric wrist rotation to the wrist path's tried after those."""
 AWAY_M = 0.15
 """An open hand farther than this from its reference object is waiting, not interacting with it [m]."""
 OCCLUDER_M = 0.2
@@ -86,9 +90,11 @@ class KeyframeTargets:
             key = (side, anchor.object)
             for spin in self._spins(key, attempt):
                 T_spun = T_object @ SE3.from_rpy_xyz((0.0, 0.0, spin), (0.0, 0.0, 0.0))
-                results = self._first_solution(self._candidates(schedule, side, i, attempt, T_spun), side, q0)
+                candidates = self._candidates(schedule, side, i, attempt, T_spun)
+                results = self._first_solution([T for T, _ in candidates], side, q0)
                 tried += results
                 if results[-1].success:
+                    self._log_fallback(candidates[len(results) - 1][1], side, i, kf.step)
                     if spin != attempt.spins.get(key, 0.0):
                         attempt.spins[key] = spin
                         self.loop.log.event(self.loop.t_s, "manipulation", f"{side} grasps {anchor.object} turned "
@@ -131,17 +137,33 @@ class KeyframeTargets:
             return [current]
         return [current, *(current + np.deg2rad(d) for d in SPIN_TRIES_DEG)]
 
-    def _candidates(self, schedule: Schedule, side: Side, i: int, attempt: AttemptState, T_object: SE3) -> list[SE3]:
-        """EE targets for keyframe i re-grounded on ``T_object``, in order of preference."""
+    def _candidates(self, schedule: Schedule, side: Side, i: int, attempt: AttemptState,
+                    T_object: SE3) -> list[tuple[SE3, str]]:
+        """EE targets for keyframe i re-grounded on ``T_object``, in order of preference, each with a note.
+
+        The note is "" for the first choice, else what the fallback gives up (logged when it is taken).
+        """
         kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
         bounds = self.obstacles.get(anchor.object or "")
         T_wrist = mapped_target(T_object @ anchor.T_object_ee, schedule.keyframes[side], i,
                                 self.config.wrap_shift_m, self.config.wrap_clearance_m,
                                 None if bounds is None else (T_object, bounds))
-        candidates = [_through_held_object(kf, anchor, T_object, attempt.in_hand.get(side), T_wrist), T_wrist]
-        if _away_from(anchor, side not in attempt.in_hand):
-            candidates.append(kf.T_robot_ee.to_se3())  # a waiting pose: as demonstrated when out of reach
+        held = attempt.in_hand.get(side)
+        T_centric = _through_held_object(kf, anchor, T_object, held, T_wrist)
+        candidates = [(T_centric, "")]
+        if held is not None and T_centric is not T_wrist:
+            held_bounds = self.obstacles.get(held[0])
+            round_held = held_bounds is not None and held_bounds.round_about_z
+            candidates += _held_fallbacks(T_centric, held, T_wrist, round_held)
+        candidates.append((T_wrist, "" if T_centric is T_wrist else "the wrist's demonstrated path"))
+        if _away_from(anchor, held is None):
+            candidates.append((kf.T_robot_ee.to_se3(), "the demonstrated waiting pose"))
         return _distinct(candidates)
+
+    def _log_fallback(self, note: str, side: Side, i: int, step: str) -> None:
+        if note:
+            self.loop.log.event(self.loop.t_s, "manipulation",
+                                f"{side} keyframe {i} ({step}): first choice out of reach, took {note}")
 
     def _first_solution(self, targets: list[SE3], side: Side, q0: np.ndarray) -> list[IKResult]:
         """IK results for ``targets`` in turn, up to the first that converges."""
@@ -229,18 +251,43 @@ def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: t
     return T_reference @ T_robot_ref.inverse() @ demo_held.to_se3() @ T_ee_held.inverse()
 
 
+def _held_fallbacks(T_centric: SE3, held: tuple[str, SE3], T_wrist: SE3,
+                    round_held: bool) -> list[tuple[SE3, str]]:
+    """EE targets that still bring the held object to its demonstrated place, for when ``T_centric`` is not reachable.
+
+    The Revo2's grasp slips and turns during a carry (Pour Water's bottle: about 20 deg over a pour), so the
+    object-centric target can demand a wrist turn beyond the arm's limits; the wrist's demonstrated path
+    would then put the object down tilted by the whole slip (60 deg over, and it falls). In order: a round
+    object turned about its own axis (``HELD_SPINS_DEG``; it stands the same at any spin), then the wrist
+    rotation moved part of the way (``HELD_TILT_SHARES``) toward the wrist path's, with the EE placed so that
+    the object's origin still lands where it was demonstrated.
+    """
+    name, T_ee_held = held
+    T_goal = T_centric @ T_ee_held
+    out: list[tuple[SE3, str]] = []
+    if round_held:
+        out += [(T_goal @ SE3.from_rpy_xyz((0.0, 0.0, np.deg2rad(d)), (0.0, 0.0, 0.0)) @ T_ee_held.inverse(),
+                 f"{name} turned {d} deg about its axis") for d in HELD_SPINS_DEG]
+    for share in HELD_TILT_SHARES:
+        R = interpolate(T_centric, T_wrist, share).rotation
+        T = SE3(R, T_goal.translation - R @ T_ee_held.translation)
+        out.append((T, f"{name} tilted {share:.0%} of the way to the wrist path "
+                       f"({np.rad2deg(share * T_centric.rotation.angle_to(T_wrist.rotation)):.0f} deg)"))
+    return out
+
+
 def _away_from(anchor: Anchor, empty_hand: bool) -> bool:
     """Whether a keyframe is a waiting pose: an empty hand more than ``AWAY_M`` from its reference object."""
     return (empty_hand and not anchor.carried and anchor.T_object_ee is not None
             and float(np.linalg.norm(anchor.T_object_ee.translation)) > AWAY_M)
 
 
-def _distinct(candidates: list[SE3]) -> list[SE3]:
+def _distinct(candidates: list[tuple[SE3, str]]) -> list[tuple[SE3, str]]:
     """``candidates`` without repeats of the same object (the held-object target is often the wrist target)."""
-    out: list[SE3] = []
-    for T in candidates:
-        if all(T is not other for other in out):
-            out.append(T)
+    out: list[tuple[SE3, str]] = []
+    for T, note in candidates:
+        if all(T is not other for other, _ in out):
+            out.append((T, note))
     return out
 
 
@@ -258,4 +305,4 @@ def _previous(solved: dict[int, np.ndarray], i: int) -> np.ndarray | None:
     return solved[max(earlier)] if earlier else None
 
 
-__all__ = ["AWAY_M", "OCCLUDER_M", "SPIN_TRIES_DEG", "KeyframeTargets"]
+__all__ = ["AWAY_M", "HELD_SPINS_DEG", "HELD_TILT_SHARES", "OCCLUDER_M", "SPIN_TRIES_DEG", "KeyframeTargets"]

@@ -7,7 +7,13 @@ from praxis_cli.kinematics import IKResult
 from praxis_cli.runtime.attempt import AttemptState
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
-from praxis_cli.runtime.grounding import SPIN_TRIES_DEG, KeyframeTargets
+from praxis_cli.runtime.grounding import (
+    HELD_SPINS_DEG,
+    HELD_TILT_SHARES,
+    SPIN_TRIES_DEG,
+    KeyframeTargets,
+    _held_fallbacks,
+)
 
 
 def _targets() -> KeyframeTargets:
@@ -55,3 +61,28 @@ def test_near_reach_takes_the_closest_unconverged_solution_within_the_slack_and_
     assert best is not None and best.position_error_m == 0.0034  # 2 mm at 8 deg is outside the slack
     assert loop.log.events == ["right keyframe 3 (pick cup) reached within 3 mm / 0.2 deg"]
     assert t._near_reach([_ik(14.8, 0.4), _ik(12.0, 1.0)], Side.RIGHT, 3, "pick cup") is None
+
+
+def _random_pose(rng: np.random.Generator) -> SE3:
+    return SE3.exp(np.concatenate([rng.uniform(-0.3, 0.3, 3), rng.uniform(-1.5, 1.5, 3)]))
+
+
+def test_every_held_object_fallback_still_brings_the_object_to_its_place():
+    """Spun about the object's axis (it stays upright) or tilted part of the way: its origin lands on the goal."""
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        T_centric, T_wrist, T_ee_held = _random_pose(rng), _random_pose(rng), _random_pose(rng)
+        goal = T_centric @ T_ee_held
+        out = _held_fallbacks(T_centric, ("bottle", T_ee_held), T_wrist, round_held=True)
+        assert len(out) == len(HELD_SPINS_DEG) + len(HELD_TILT_SHARES)
+        for T, note in out:
+            placed = T @ T_ee_held
+            assert np.allclose(placed.translation, goal.translation, atol=1e-9) and note.startswith("bottle")
+        for T, _ in out[: len(HELD_SPINS_DEG)]:
+            axis = (T @ T_ee_held).rotation.as_matrix()[:, 2]
+            assert np.allclose(axis, goal.rotation.as_matrix()[:, 2], atol=1e-9)
+        full = T_centric.rotation.angle_to(T_wrist.rotation)
+        for (T, _), share in zip(out[len(HELD_SPINS_DEG):], HELD_TILT_SHARES, strict=True):
+            assert np.isclose(T.rotation.angle_to(T_centric.rotation), share * full, atol=1e-6)
+    shaped = _held_fallbacks(T_centric, ("box", T_ee_held), T_wrist, round_held=False)
+    assert len(shaped) == len(HELD_TILT_SHARES)

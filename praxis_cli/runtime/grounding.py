@@ -148,7 +148,7 @@ class KeyframeTargets:
         T_wrist = mapped_target(T_object @ anchor.T_object_ee, schedule.keyframes[side], i,
                                 self.config.wrap_shift_m, self.config.wrap_clearance_m,
                                 None if bounds is None else (T_object, bounds))
-        held = attempt.in_hand.get(side)
+        held = attempt.in_hand.get(side) or attempt.releasing.get(side)
         T_centric = _through_held_object(kf, anchor, T_object, held, T_wrist)
         candidates = [(T_centric, "")]
         if held is not None and T_centric is not T_wrist:

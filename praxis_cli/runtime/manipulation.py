@@ -29,7 +29,7 @@ from praxis_cli.runtime.approach import (
 from praxis_cli.runtime.attempt import AttemptOutcome, AttemptState, holds_intact, step_start
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance, palm_distance
 from praxis_cli.runtime.config import RunConfig
-from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp
+from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, releasing
 from praxis_cli.runtime.grounding import KeyframeTargets
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
 from praxis_cli.runtime.loop import ControlLoop, arm_q
@@ -118,7 +118,8 @@ class SkillRunner:
             targets, why = self.grounding.targets(schedule, k, attempt, start)
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
-            motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k)) for s in schedule.sides}
+            motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k), releasing(schedule, s, k))
+                      for s in schedule.sides}
             self._use_robot_pregrasps(schedule, k, attempt, targets, motors)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
             routes = self._entry_vias(targets) if k == 0 else self._transit_vias(schedule, k, attempt, targets, motors)
@@ -135,6 +136,7 @@ class SkillRunner:
                                 {"reason": decision.reason})
             if decision.verdict is Verdict.FAILURE:
                 return AttemptOutcome(k, k, decision.reason)
+            self._drop_holds(schedule, k, attempt)
             self._track_holds(schedule, k, attempt)
         return AttemptOutcome(len(schedule.knots), None)
 
@@ -279,12 +281,9 @@ class SkillRunner:
         return Decision(Verdict.SUCCESS, reason)
 
     def _update_holds(self, schedule: Schedule, k: int, attempt: AttemptState) -> None:
-        """Measure what a hand that just closed holds (``T_ee_object`` now); forget it when the hand opens."""
+        """Measure what a hand that just closed holds (``T_ee_object`` now)."""
         for side in schedule.sides:
-            if not schedule.hand_closed_after(side, k):
-                attempt.in_hand.pop(side, None)
-                continue
-            if side in attempt.in_hand:
+            if not schedule.hand_closed_after(side, k) or side in attempt.in_hand:
                 continue
             kf = self._grasping_keyframe(schedule, side, k)
             name = None if kf is None else kf.reference_object
@@ -297,6 +296,20 @@ class SkillRunner:
                 attempt.in_hand[side] = (name, T_ee.inverse() @ T_object)
                 self.loop.log.event(self.loop.t_s, "manipulation", f"{side} hand holds {name}",
                                     {"T_ee_object_xyz": list(attempt.in_hand[side][1].translation)})
+
+    def _drop_holds(self, schedule: Schedule, k: int, attempt: AttemptState) -> None:
+        """Forget the hold of a hand that opens after knot ``k``, once that knot is verified.
+
+        Until then the knot is checked through the grasp the Revo2 achieved: checked through the demonstrating
+        person's (the Revo2 holds Pour Water's bottle 6 cm elsewhere), a bottle standing where it was put read
+        as "left at its resting pose" and failed the place. The next knot, where the hand lets go, is still
+        re-grounded through it (``AttemptState.releasing``): through the person's grasp, the opening hand moved
+        5 cm and flung the cup it was putting down.
+        """
+        attempt.releasing = {}
+        for side in schedule.sides:
+            if not schedule.hand_closed_after(side, k) and side in attempt.in_hand:
+                attempt.releasing[side] = attempt.in_hand.pop(side)
 
     def _track_holds(self, schedule: Schedule, k: int, attempt: AttemptState) -> None:
         """After a verified knot, measure again what each closed hand holds: the grasp as it is now.

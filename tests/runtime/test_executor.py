@@ -190,3 +190,32 @@ def test_each_verified_knot_measures_the_holds_again():
     holding = [i for i in verified if i > first.index("left hand holds cup")]
     assert [i + 1 for i in holding] == [i for i in tracked if first[i].startswith("left")]  # right after each
     assert any(first[i].startswith("right hold of bottle:") for i in tracked)
+
+
+class RecordingVerifier:
+    """Accepts every keyframe and keeps every query."""
+
+    def __init__(self):
+        self.queries = []
+
+    def verify(self, query):
+        self.queries.append(query)
+        return Decision(Verdict.SUCCESS, "recorded")
+
+
+def test_the_knot_before_a_hand_opens_is_checked_through_the_grasp_it_achieved():
+    """The place knot, after which the right hand lets go of the bottle, expects the measured hold."""
+    from praxis_cli.runtime.schedule import build_schedule
+
+    verifier = RecordingVerifier()
+    _run(verifier, RunConfig(navigate=False, calibrate=False, max_retries=0), task_name="pour_water")
+    schedule = build_schedule(task_skill("pour_water"))
+    opens = [k for k in range(1, len(schedule.knots))
+             if schedule.hand_closed_after(Side.RIGHT, k - 1) and not schedule.hand_closed_after(Side.RIGHT, k)]
+    assert [schedule.knots[k].step for k in opens] == ["place bottle"]
+    k = opens[0]
+    before, at = (next(q for q in verifier.queries if q.keyframe == j) for j in (k - 1, k))
+    measured = before.T_robot_ee[Side.RIGHT].inverse() @ before.perceived["bottle"]  # re-measured after k - 1
+    expected = next(e.T_ee_object for e in at.expectations if e.side is Side.RIGHT and e.object == "bottle")
+    shift = float(np.linalg.norm(expected.translation - measured.translation))
+    assert shift < 0.002, f"knot {k} checked through a grasp {1000 * shift:.0f} mm from the measured one"

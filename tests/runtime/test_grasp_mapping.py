@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from praxis_cli.geometry import SE3
+from praxis_cli.geometry import SE3, Side
 from praxis_cli.runtime.clearance import PALM_CENTRE_EE, object_bounds
 from praxis_cli.runtime.grasp_mapping import (
     THUMB_OPPOSITION_UNITS,
@@ -13,8 +13,10 @@ from praxis_cli.runtime.grasp_mapping import (
     grasp_feedforward,
     is_wrap,
     mapped_target,
+    releasing,
     unrolled,
 )
+from praxis_cli.runtime.schedule import build_schedule
 from praxis_cli.tasks import get_task
 from tests.runtime.fakes import task_skill
 
@@ -49,6 +51,21 @@ def test_a_grasping_hand_opens_its_fingers_and_opposes_its_thumb_until_it_closes
     closed = np.array([508, 667, 681, 681, 681, 681])
     assert grasp_feedforward(closed, in_grasp=True).tolist() == [508, THUMB_OPPOSITION_UNITS, 681, 681, 681, 681]
     assert grasp_feedforward(closed, in_grasp=False)[1] == THUMB_OPPOSITION_UNITS  # a held grasp keeps it
+
+
+def test_a_releasing_hand_keeps_its_thumb_opposed_until_the_next_knot():
+    """The knot that opens the hand opens the fingers and the thumb's flexion, not its opposition."""
+    opened = np.array([85, 56, 62, 62, 62, 62])
+    assert grasp_feedforward(opened, in_grasp=False, releasing=True).tolist() == [85, THUMB_OPPOSITION_UNITS, 62, 62,
+                                                                                   62, 62]
+    assert grasp_feedforward(opened, in_grasp=False).tolist() == opened.tolist()
+
+
+def test_each_hand_releases_once_in_its_place_step():
+    schedule = build_schedule(task_skill("pour_water"))
+    for side, step in ((Side.RIGHT, "place bottle"), (Side.LEFT, "place cup")):
+        knots = [k for k in range(len(schedule.knots)) if releasing(schedule, side, k)]
+        assert [schedule.knots[k].step for k in knots] == [step]
 
 
 def _mapped_side_grasp(task_name: str, obj: str, grasp: str):  # noqa: ANN202

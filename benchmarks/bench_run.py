@@ -40,9 +40,12 @@ def main() -> None:
     p.add_argument("--perception", default="oracle")
     p.add_argument("--details", action="store_true", help="print each trial's first failed step and its reason")
     p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
-                   help="override a numeric RunConfig field, e.g. --set wrap_clearance_m=0.01")
+                   help="override a numeric RunConfig field, e.g. --set wrap_clearance_m=0.01; a dotted name "
+                        "reaches a nested one, e.g. --set tactile_config.f_finger_max=8")
     a = p.parse_args()
-    overrides = {k: type(getattr(RunConfig(), k))(v) for k, v in (item.split("=", 1) for item in a.set)}
+    base = RunConfig(navigate=a.start_distance > 0)
+    for item in a.set:
+        base = _override(base, *item.split("=", 1))
     task = get_task(a.task)
     skill = task_skill(a.task) if a.skill == "scripted" else load_skill(a.skill)
     rng, layout, results = np.random.default_rng(0), None, []
@@ -52,8 +55,7 @@ def main() -> None:
                                  camera=a.perception == "camera")
         backend = backends.make_backend(a.backend, task, layout, options)
         with backend:
-            config = replace(RunConfig(navigate=a.start_distance > 0), **overrides)
-            results.append(run_skills(backend, task, [skill], config,
+            results.append(run_skills(backend, task, [skill], base,
                                       SessionOptions(perception=a.perception)))
         if a.details:
             failed = next((st for st in results[-1].steps if not st.success), None)
@@ -64,6 +66,14 @@ def main() -> None:
     med = np.median([r.compute_ms[0] for r in results])
     p99 = np.max([r.compute_ms[1] for r in results])
     print(f"runtime compute per 50 Hz tick (excl. physics/rendering): median {med:.3f} ms, p99 {p99:.3f} ms")
+
+
+def _override(config: object, name: str, value: str) -> object:
+    """``config`` with the (dotted) numeric field ``name`` set to ``value``, cast to the field's type."""
+    head, _, rest = name.partition(".")
+    current = getattr(config, head)
+    new = _override(current, rest, value) if rest else type(current)(value)
+    return replace(config, **{head: new})  # type: ignore[type-var]
 
 
 if __name__ == "__main__":

@@ -138,7 +138,7 @@ THUMB_OPPOSITION_UNITS = 1000
 """ThumbAux (motor 1) command of a grasping hand: the Revo2 thumb fully rotated into opposition [units]."""
 
 
-def grasp_feedforward(motors: np.ndarray, in_grasp: bool, releasing: bool = False) -> np.ndarray:
+def grasp_feedforward(motors: np.ndarray, in_grasp: bool, thumb_hold: float | None = None) -> np.ndarray:
     """The demonstrated motor command (6,), with the Revo2 thumb in opposition and its fingers open for a grasp.
 
     A human thumb's carpometacarpal rotation of a power or pinch grasp (30-60 deg) retargets to a third to two
@@ -150,22 +150,28 @@ def grasp_feedforward(motors: np.ndarray, in_grasp: bool, releasing: bool = Fals
     open hand is the Revo2's pre-grasp, fingers straight and thumb opposed (a human pre-grasp curl of 15-30 deg
     puts the Revo2 fingertips into the far side of a cup it approaches; the closure then comes from the
     demonstrated command and the contact stops of the tactile regulator); a closed hand (motor sum >=
-    ``CLOSED_SUM``) keeps the opposition everywhere, and so does the knot that opens it (``releasing``): turned
-    out of opposition while the fingers open, the thumb swings across the object it lets go of (Pour Water's
-    cup was flicked over, 9 cm from where it was put down); it turns back on the way to the next knot, as the
-    hand backs off. Otherwise the demonstrated value stands.
+    ``CLOSED_SUM``) keeps the opposition everywhere; otherwise the demonstrated value stands. At the knot that
+    opens a hand the thumb holds the rotation it has (``thumb_hold``, measured; see :func:`releasing`).
     """
     out = np.array(motors, dtype=float)
     closed = out.sum() >= CLOSED_SUM
     if in_grasp and not closed:
         out[[0, 2, 3, 4, 5]] = 0.0
-    if in_grasp or closed or releasing:
+    if in_grasp or closed:
         out[1] = max(out[1], THUMB_OPPOSITION_UNITS)
+    if thumb_hold is not None:
+        out[1] = thumb_hold
     return out
 
 
 def releasing(schedule: Schedule, side: Side, k: int) -> bool:
-    """Whether ``side``'s hand opens at knot ``k``: closed at the knot before, not at this one."""
+    """Whether ``side``'s hand opens at knot ``k``: closed at the knot before, not at this one.
+
+    There the thumb's rotation (ThumbAux) holds where it is until the fingers have opened: turned out of
+    opposition meanwhile, it swept the object it let go of (Pour Water's cup, flicked 9 cm); commanded to full
+    opposition, a thumb the load had pushed back to 680 sprang to 1000 as the grip loosened and flung the
+    bottle 7 cm. It turns to the demonstrated value on the way to the next knot, as the hand backs off.
+    """
     return (k > 0 and float(schedule.motors(side, k - 1).sum()) >= CLOSED_SUM
             and float(schedule.motors(side, k).sum()) < CLOSED_SUM)
 

@@ -118,8 +118,8 @@ class SkillRunner:
             targets, why = self.grounding.targets(schedule, k, attempt, start)
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
-            motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k), releasing(schedule, s, k))
-                      for s in schedule.sides}
+            motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k),
+                                           self._thumb_hold(schedule, s, k)) for s in schedule.sides}
             self._use_robot_pregrasps(schedule, k, attempt, targets, motors)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
             routes = self._entry_vias(targets) if k == 0 else self._transit_vias(schedule, k, attempt, targets, motors)
@@ -251,6 +251,20 @@ class SkillRunner:
             arms = {Side.LEFT: v[:7], Side.RIGHT: v[7:14]}
             ff = {Side.LEFT: v[14:20], Side.RIGHT: v[20:26]}
             self.loop.step(arms, self._hands(ff, closed), base)
+
+    def _thumb_hold(self, schedule: Schedule, side: Side, k: int) -> float | None:
+        """The measured thumb rotation of a hand that opens at knot ``k`` (``grasp_mapping.releasing``), else None.
+
+        The move into the knot also starts there, not at the last commanded rotation.
+        """
+        if not releasing(schedule, side, k):
+            return None
+        held = float(self.loop.obs.hand_motors.get(side, self.loop.state.hands[side])[1])
+        if side in self._feedforward:
+            ff = self._feedforward[side].copy()
+            ff[1] = held
+            self._feedforward[side] = ff
+        return held
 
     def _hands(self, feedforward: dict[Side, np.ndarray], closed: dict[Side, bool]) -> dict[Side, np.ndarray]:
         if not self.config.tactile:

@@ -53,11 +53,10 @@ def test_a_grasping_hand_opens_its_fingers_and_opposes_its_thumb_until_it_closes
     assert grasp_feedforward(closed, in_grasp=False)[1] == THUMB_OPPOSITION_UNITS  # a held grasp keeps it
 
 
-def test_a_releasing_hand_keeps_its_thumb_opposed_until_the_next_knot():
-    """The knot that opens the hand opens the fingers and the thumb's flexion, not its opposition."""
+def test_a_releasing_hand_holds_its_thumb_rotation_until_the_next_knot():
+    """The knot that opens the hand opens the fingers and the thumb's flexion, not its rotation."""
     opened = np.array([85, 56, 62, 62, 62, 62])
-    assert grasp_feedforward(opened, in_grasp=False, releasing=True).tolist() == [85, THUMB_OPPOSITION_UNITS, 62, 62,
-                                                                                   62, 62]
+    assert grasp_feedforward(opened, in_grasp=False, thumb_hold=679.0).tolist() == [85, 679, 62, 62, 62, 62]
     assert grasp_feedforward(opened, in_grasp=False).tolist() == opened.tolist()
 
 

@@ -52,9 +52,18 @@ def test_camera_perception_grounds_the_skill_through_the_occluding_grasp():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="the hand-over drops the cup; the bottle slips placing (docs/RUNTIME.md, Known gaps)")
-@pytest.mark.parametrize("task_name", ["hand_over", "pour_water"])
-@pytest.mark.parametrize("seed", [None, 7])
+@pytest.mark.parametrize(
+    ("task_name", "seed"),
+    [
+        ("pour_water", None),
+        pytest.param("pour_water", 7, marks=pytest.mark.xfail(
+            reason="the bottle tips over as the hand closes on it (docs/RUNTIME.md, Known gaps)")),
+        pytest.param("hand_over", None, marks=pytest.mark.xfail(
+            reason="the left's top pinch drops the cup on the way to the tray (docs/RUNTIME.md, Known gaps)")),
+        pytest.param("hand_over", 7, marks=pytest.mark.xfail(
+            reason="the cup tips 50 deg in the right hand on the way to the left (docs/RUNTIME.md, Known gaps)")),
+    ],
+)
 def test_task_completes_every_step_in_simulation(task_name, seed):
     result = _sim_run(task_name, RunConfig(), StartPose(3.0), seed=seed)
     assert result.success, result.steps

@@ -49,6 +49,8 @@ class AttemptState:
         in_hand: Side -> (object, measured ``T_ee_object``) of what that hand holds now (set after its closure).
         releasing: Side -> the last hold of a hand that opens on its way to the next knot: that knot's target
             keeps the object where the grasp holds it (the hand lets go in place, as demonstrated).
+        put_down: Object -> where the hand that let go of it last held it (robot frame), for when its marker
+            stays hidden afterwards.
         knot_ee: Side -> EE target of the knot being planned (for objects the other hand carries).
         spins: (side, round object) -> the turn about the object's axis [rad] that side's keyframes on it are
             re-grounded with (``grounding.KeyframeTargets._spins``).
@@ -58,6 +60,7 @@ class AttemptState:
     solved: dict[Side, dict[int, np.ndarray]] = field(default_factory=lambda: {s: {} for s in Side})
     in_hand: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
     releasing: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
+    put_down: dict[str, SE3] = field(default_factory=dict)
     knot_ee: dict[Side, SE3] = field(default_factory=dict)
     spins: dict[tuple[Side, str], float] = field(default_factory=dict)
 

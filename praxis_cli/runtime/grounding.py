@@ -196,11 +196,39 @@ class KeyframeTargets:
         if stale([estimate.age(name, self.loop.t_s)], limit):
             estimate = self.loop.fresh_estimate(limit)
         if stale([estimate.age(name, self.loop.t_s)], limit):
-            T = self._occluded_pose(side, name, i, attempt, schedule)
+            T = (self._held_pose(side, name, attempt) or self._put_down_pose(side, name, attempt)
+                 or self._occluded_pose(side, name, i, attempt, schedule))
         else:
             T = self.unspun(name, estimate.poses[name], schedule.keyframes[side][anchor_index])
         if T is not None and store and anchor_index == i:
             attempt.grounded[(side, i)] = T
+        return T
+
+    def _held_pose(self, side: Side, name: str, attempt: AttemptState) -> SE3 | None:
+        """Where ``side``'s hand holds ``name`` now (measured EE @ last hold), if it holds or is letting go of it.
+
+        A bottle turned in the hand faces its marker away from the head camera for longer than the stale limit
+        (Pour Water with camera perception stopped so at "place bottle"); the hand that carries the object
+        knows where it is, to within the slip since the hold was last measured. None when it holds nothing.
+        """
+        held = attempt.in_hand.get(side) or attempt.releasing.get(side)
+        if held is None or held[0] != name:
+            return None
+        self.loop.log.event(self.loop.t_s, "manipulation", f"{name} not seen: where {side}'s hold puts it")
+        return self.kin.forward(self.loop.state.arm[side], str(side)) @ held[1]
+
+    def _put_down_pose(self, side: Side, name: str, attempt: AttemptState) -> SE3 | None:
+        """Where a hand let go of ``name`` (``AttemptState.put_down``), or None.
+
+        Only while ``side``'s hand is within ``OCCLUDER_M`` of it (backing off from it, hiding its marker).
+        """
+        T = attempt.put_down.get(name)
+        if T is None:
+            return None
+        T_ee = self.kin.forward(self.loop.state.arm[side], str(side))
+        if float(np.linalg.norm(T_ee.translation - T.translation)) > OCCLUDER_M:
+            return None
+        self.loop.log.event(self.loop.t_s, "manipulation", f"{name} not seen: where it was let go of")
         return T
 
     def _occluded_pose(self, side: Side, name: str, i: int, attempt: AttemptState, schedule: Schedule) -> SE3 | None:

@@ -320,6 +320,8 @@ class SkillRunner:
         re-grounded through it (``AttemptState.releasing``): through the person's grasp, the opening hand moved
         5 cm and flung the cup it was putting down.
         """
+        for side, (name, T_ee_object) in attempt.releasing.items():  # let go of on the way into knot k
+            attempt.put_down[name] = self.kin.forward(arm_q(self.loop.obs, side), str(side)) @ T_ee_object
         attempt.releasing = {}
         for side in schedule.sides:
             if not schedule.hand_closed_after(side, k) and side in attempt.in_hand:

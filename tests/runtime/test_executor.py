@@ -184,11 +184,14 @@ def test_a_cup_left_on_the_table_fails_the_step_even_without_demonstrated_holds(
 def test_each_verified_knot_measures_the_holds_again():
     log = EventLog()
     _run(AlwaysSucceeds(), RunConfig(navigate=False, calibrate=False), task_name="pour_water", log=log)
-    first = log.texts[:next(i for i, t in enumerate(log.texts) if t.startswith("retry"))]  # the first attempt
+    retries = [i for i, t in enumerate(log.texts) if t.startswith("retry")]
+    first = log.texts[:retries[0]] if retries else log.texts  # the first attempt
     verified = [i for i, t in enumerate(first) if t.startswith("keyframe ") and t.endswith(": success")]
     tracked = [i for i, t in enumerate(first) if t.startswith(("left hold of cup:", "right hold of bottle:"))]
-    holding = [i for i in verified if i > first.index("left hand holds cup")]
-    assert [i + 1 for i in holding] == [i for i in tracked if first[i].startswith("left")]  # right after each
+    placing = next(i for i, t in enumerate(first) if "(place cup)" in t)  # the left lets go in this step
+    holding = [i for i in verified if first.index("left hand holds cup") < i < placing]
+    left = [i for i in tracked if first[i].startswith("left") and i < placing]
+    assert [i + 1 for i in holding] == left  # right after each
     assert any(first[i].startswith("right hold of bottle:") for i in tracked)
 
 

@@ -86,3 +86,38 @@ def test_every_held_object_fallback_still_brings_the_object_to_its_place():
             assert np.isclose(T.rotation.angle_to(T_centric.rotation), share * full, atol=1e-6)
     shaped = _held_fallbacks(T_centric, ("box", T_ee_held), T_wrist, round_held=False)
     assert len(shaped) == len(HELD_TILT_SHARES)
+
+
+class _State:
+    def __init__(self) -> None:
+        self.arm = {Side.LEFT: np.zeros(7), Side.RIGHT: np.ones(7)}
+
+
+class _Kin:
+    def forward(self, q: np.ndarray, side: str) -> SE3:
+        return SE3.from_rpy_xyz((0.0, 0.0, 0.5), (0.3, -0.2 if side == "right" else 0.2, 0.1))
+
+
+def test_an_unseen_object_in_the_hand_is_where_the_hold_puts_it():
+    loop = _Loop()
+    loop.state = _State()  # type: ignore[attr-defined]
+    t = KeyframeTargets(loop, RunConfig(), _Kin(), {})  # type: ignore[arg-type]
+    hold = SE3.from_translation((0.08, 0.0, 0.05))
+    for attempt in (AttemptState(in_hand={Side.RIGHT: ("bottle", hold)}),
+                    AttemptState(releasing={Side.RIGHT: ("bottle", hold)})):
+        T = t._held_pose(Side.RIGHT, "bottle", attempt)
+        assert T is not None and np.allclose(T.as_matrix(), (_Kin().forward(np.ones(7), "right") @ hold).as_matrix())
+    assert t._held_pose(Side.LEFT, "bottle", AttemptState(in_hand={Side.RIGHT: ("bottle", hold)})) is None
+    assert t._held_pose(Side.RIGHT, "cup", AttemptState(in_hand={Side.RIGHT: ("bottle", hold)})) is None
+    assert loop.log.events == ["bottle not seen: where right's hold puts it"] * 2
+
+
+def test_an_unseen_object_just_let_go_of_is_where_the_hand_left_it_while_the_hand_is_near():
+    loop = _Loop()
+    loop.state = _State()  # type: ignore[attr-defined]
+    t = KeyframeTargets(loop, RunConfig(), _Kin(), {})  # type: ignore[arg-type]
+    near = SE3.from_translation((0.35, -0.2, 0.05))
+    assert t._put_down_pose(Side.RIGHT, "bottle", AttemptState(put_down={"bottle": near})) is near
+    far = SE3.from_translation((0.35, 0.2, 0.05))  # 40 cm from the right hand
+    assert t._put_down_pose(Side.RIGHT, "bottle", AttemptState(put_down={"bottle": far})) is None
+    assert t._put_down_pose(Side.RIGHT, "cup", AttemptState(put_down={"bottle": near})) is None

@@ -196,7 +196,7 @@ class KeyframeTargets:
         if stale([estimate.age(name, self.loop.t_s)], limit):
             estimate = self.loop.fresh_estimate(limit)
         if stale([estimate.age(name, self.loop.t_s)], limit):
-            T = (self._held_pose(side, name, attempt) or self._put_down_pose(side, name, attempt)
+            T = (self._held_pose(side, name, attempt) or self._put_down_pose(name, attempt)
                  or self._occluded_pose(side, name, i, attempt, schedule))
         else:
             T = self.unspun(name, estimate.poses[name], schedule.keyframes[side][anchor_index])
@@ -217,18 +217,15 @@ class KeyframeTargets:
         self.loop.log.event(self.loop.t_s, "manipulation", f"{name} not seen: where {side}'s hold puts it")
         return self.kin.forward(self.loop.state.arm[side], str(side)) @ held[1]
 
-    def _put_down_pose(self, side: Side, name: str, attempt: AttemptState) -> SE3 | None:
+    def _put_down_pose(self, name: str, attempt: AttemptState) -> SE3 | None:
         """Where a hand let go of ``name`` (``AttemptState.put_down``), or None.
 
-        Only while ``side``'s hand is within ``OCCLUDER_M`` of it (backing off from it, hiding its marker).
+        A bottle put down with its marker turned away stays unseen after the hand has backed off (Pour Water's
+        camera run stopped at the retreat 31 cm from it); what a hand let go of stays where it was left.
         """
         T = attempt.put_down.get(name)
-        if T is None:
-            return None
-        T_ee = self.kin.forward(self.loop.state.arm[side], str(side))
-        if float(np.linalg.norm(T_ee.translation - T.translation)) > OCCLUDER_M:
-            return None
-        self.loop.log.event(self.loop.t_s, "manipulation", f"{name} not seen: where it was let go of")
+        if T is not None:
+            self.loop.log.event(self.loop.t_s, "manipulation", f"{name} not seen: where it was let go of")
         return T
 
     def _occluded_pose(self, side: Side, name: str, i: int, attempt: AttemptState, schedule: Schedule) -> SE3 | None:

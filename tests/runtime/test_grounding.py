@@ -112,12 +112,10 @@ def test_an_unseen_object_in_the_hand_is_where_the_hold_puts_it():
     assert loop.log.events == ["bottle not seen: where right's hold puts it"] * 2
 
 
-def test_an_unseen_object_just_let_go_of_is_where_the_hand_left_it_while_the_hand_is_near():
+def test_an_unseen_object_let_go_of_is_where_the_hand_left_it():
     loop = _Loop()
-    loop.state = _State()  # type: ignore[attr-defined]
     t = KeyframeTargets(loop, RunConfig(), _Kin(), {})  # type: ignore[arg-type]
-    near = SE3.from_translation((0.35, -0.2, 0.05))
-    assert t._put_down_pose(Side.RIGHT, "bottle", AttemptState(put_down={"bottle": near})) is near
-    far = SE3.from_translation((0.35, 0.2, 0.05))  # 40 cm from the right hand
-    assert t._put_down_pose(Side.RIGHT, "bottle", AttemptState(put_down={"bottle": far})) is None
-    assert t._put_down_pose(Side.RIGHT, "cup", AttemptState(put_down={"bottle": near})) is None
+    placed = SE3.from_translation((0.35, -0.2, 0.05))
+    assert t._put_down_pose("bottle", AttemptState(put_down={"bottle": placed})) is placed
+    assert t._put_down_pose("cup", AttemptState(put_down={"bottle": placed})) is None
+    assert loop.log.events == ["bottle not seen: where it was let go of"]

@@ -39,16 +39,15 @@ def test_sim_without_calibration_fails_with_an_unreachable_keyframe():
 
 
 @pytest.mark.slow
-def test_camera_perception_grounds_the_skill_through_the_occluding_grasp():
-    """ArUco on the rendered head-camera frames: walk, calibrate and grasp without a stale-perception stop.
+def test_camera_perception_completes_pour_water_through_hidden_markers():
+    """ArUco on the rendered head-camera frames: every step, first attempt, no stale-perception stop.
 
-    The closing hand hides the cup's marker for over a second; the pose it was grounded on stands meanwhile.
-    (Later, a bottle turned in the hand can face its marker away for longer: docs/RUNTIME.md, Known gaps.)
+    The closing hand hides the cup's marker for over a second (the pose it was grounded on stands meanwhile);
+    the bottle, turned in the hand, faces its marker away while it is carried and after it is put down (it is
+    where the hold puts it, then where it was let go of).
     """
     result = _sim_run("pour_water", RunConfig(max_retries=0), StartPose(3.0), camera=True, perception="camera")
-    assert result.steps[0].success and result.steps[1].success, result.steps[:2]
-    grasps = result.steps[2:4]  # pick cup, pick bottle
-    assert grasps[0].reached and not any("stale" in s.detail for s in grasps), result.steps
+    assert result.success, result.steps
 
 
 @pytest.mark.slow

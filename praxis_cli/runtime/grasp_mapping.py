@@ -168,7 +168,8 @@ def releasing(schedule: Schedule, side: Side, k: int) -> bool:
     """Whether ``side``'s hand opens at knot ``k``: closed at the knot before, not at this one.
 
     There the thumb's rotation (ThumbAux) holds where it is until the fingers have opened: turned out of
-    opposition meanwhile, it swept the object it let go of (Pour Water's cup, flicked 9 cm); commanded to full
+    opposition meanwhile (1000 -> 95 in 0.6 s), it swung through where Pour Water's cup stood, which ended 9 cm
+    from where it was put; commanded to full
     opposition, a thumb the load had pushed back to 680 sprang to 1000 as the grip loosened and flung the
     bottle 7 cm. It turns to the demonstrated value on the way to the next knot, as the hand backs off.
     """

@@ -31,8 +31,8 @@ regulator moves the cap, not the feed-forward: the integral law above once the g
 ``band_units`` below and ``close_band_units`` above the contact position; re-seeking at ``seek_units_per_s``
 if contact is lost. The upper bound stops a wind-up: a pinky at the edge of a cup read 4 N against 8 N, the law
 closed it to 1000 under the cup's floor, and opening there flung the cup off the table (Pour Water, place cup).
-The thumb is exempt: its proximal link jams against a wrapped bottle with the flexion near 0 whatever it is
-commanded, and commanded less, it yields and the bottle turns in the hand during the pour. A human
+The opposed thumb, the anchor the fingers press against (``CLOSE_ONLY``), is exempt; wrapped round the bottle
+its flexion measures near 0 whatever it is commanded (its proximal link rests on the bottle). A human
 closure carried on past the contact point would otherwise squeeze the Revo2 fingers at full effort (40 N
 pinches tip a 10 g paper cup over in simulation). The cap is dropped when the demonstrated command opens
 more than twice the margin below the highest command it gave since the contact (a release).

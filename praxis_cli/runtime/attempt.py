@@ -64,6 +64,10 @@ class AttemptState:
     knot_ee: dict[Side, SE3] = field(default_factory=dict)
     spins: dict[tuple[Side, str], float] = field(default_factory=dict)
 
+    def hold(self, side: Side) -> tuple[str, SE3] | None:
+        """What ``side``'s hand holds, or is letting go of on the way to the next knot (else None)."""
+        return self.in_hand.get(side) or self.releasing.get(side)
+
     def resumed(self, schedule: Schedule, knot: int) -> AttemptState:
         """The state to restart at ``knot`` with: holds of hands closed going into it, targets from before it."""
         t = schedule.knots[knot].t_s

@@ -148,7 +148,7 @@ class KeyframeTargets:
         T_wrist = mapped_target(T_object @ anchor.T_object_ee, schedule.keyframes[side], i,
                                 self.config.wrap_shift_m, self.config.wrap_clearance_m,
                                 None if bounds is None else (T_object, bounds))
-        held = attempt.in_hand.get(side) or attempt.releasing.get(side)
+        held = attempt.hold(side)
         T_centric = _through_held_object(kf, anchor, T_object, held, T_wrist)
         candidates = [(T_centric, "")]
         if held is not None and T_centric is not T_wrist:
@@ -211,7 +211,7 @@ class KeyframeTargets:
         (Pour Water with camera perception stopped so at "place bottle"); the hand that carries the object
         knows where it is, to within the slip since the hold was last measured. None when it holds nothing.
         """
-        held = attempt.in_hand.get(side) or attempt.releasing.get(side)
+        held = attempt.hold(side)
         if held is None or held[0] != name:
             return None
         self.loop.log.event(self.loop.t_s, "manipulation", f"{name} not seen: where {side}'s hold puts it")

@@ -119,7 +119,7 @@ class SkillRunner:
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
             motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k),
-                                           self._thumb_hold(schedule, s, k)) for s in schedule.sides}
+                                           self._hold_thumb_if_releasing(schedule, s, k)) for s in schedule.sides}
             self._use_robot_pregrasps(schedule, k, attempt, targets, motors)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
             routes = self._entry_vias(targets) if k == 0 else self._transit_vias(schedule, k, attempt, targets, motors)
@@ -252,10 +252,11 @@ class SkillRunner:
             ff = {Side.LEFT: v[14:20], Side.RIGHT: v[20:26]}
             self.loop.step(arms, self._hands(ff, closed), base)
 
-    def _thumb_hold(self, schedule: Schedule, side: Side, k: int) -> float | None:
+    def _hold_thumb_if_releasing(self, schedule: Schedule, side: Side, k: int) -> float | None:
         """The measured thumb rotation of a hand that opens at knot ``k`` (``grasp_mapping.releasing``), else None.
 
-        The move into the knot also starts there, not at the last commanded rotation.
+        Also moves the hand's last feed-forward rotation there, so the move into the knot starts where the thumb
+        is, not at the last commanded rotation.
         """
         if not releasing(schedule, side, k):
             return None

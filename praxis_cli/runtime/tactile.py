@@ -51,8 +51,8 @@ FINGER_MOTOR = (0, 2, 3, 4, 5)
 metacarpal (ThumbAux), which the regulator leaves at its feed-forward value."""
 CLOSE_ONLY = np.array([True, False, False, False, False])
 """Fingers (thumb, index, middle, ring, pinky) the integral force law only closes: the opposed thumb."""
-_THUMB_FLEXION = np.array([True, False, False, False, False, False])
-"""The motor (SDK order) of the opposed thumb's flexion."""
+_CLOSE_ONLY_MOTORS = np.isin(np.arange(6), np.asarray(FINGER_MOTOR)[CLOSE_ONLY])
+"""``CLOSE_ONLY`` as motors (SDK order): the opposed thumb's flexion."""
 
 
 @dataclass(frozen=True)
@@ -254,7 +254,7 @@ class TactileRegulator:
         """
         st, c = self.state, self.config
         pinned = ~np.isnan(st.cap_units)
-        upper = np.where(_THUMB_FLEXION, 1000.0, np.minimum(st.contact_units + c.close_band_units, 1000.0))
+        upper = np.where(_CLOSE_ONLY_MOTORS, 1000.0, np.minimum(st.contact_units + c.close_band_units, 1000.0))
         moved = np.clip(st.cap_units + change, st.contact_units - c.band_units, upper)
         st.cap_units = np.where(pinned, moved, np.nan)
 

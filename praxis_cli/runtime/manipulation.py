@@ -27,10 +27,11 @@ from praxis_cli.runtime.approach import (
     straight_samples,
 )
 from praxis_cli.runtime.attempt import AttemptOutcome, AttemptState, holds_intact, step_start
-from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance, palm_distance
+from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, releasing
 from praxis_cli.runtime.grounding import KeyframeTargets
+from praxis_cli.runtime.holds import HoldTracker
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
 from praxis_cli.runtime.loop import ControlLoop, arm_q
 from praxis_cli.runtime.regrounding import relative_pose
@@ -39,10 +40,7 @@ from praxis_cli.runtime.tactile import TactileRegulator
 from praxis_cli.runtime.trajectory import JointLimits, plan_path
 from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier, VerifierQuery
 from praxis_cli.runtime.vias import TRANSIT_CLEARANCE_M, ViaPlanner
-from praxis_cli.schema import Keyframe
 
-HOLD_REACH_M = 0.06
-"""A closed hand whose palm centre is farther than this from an object's bounds does not hold it [m]."""
 RELEASE_S = 0.6
 """Duration of the opening, and of the lift, of a hand released before a restart [s]."""
 RELEASE_LIFT_M = 0.08
@@ -60,6 +58,7 @@ class SkillRunner:
         self.obstacles = dict(obstacles or {})
         self.vias = ViaPlanner(kin, config.ik)
         self.grounding = KeyframeTargets(loop, config, kin, self.obstacles)
+        self.holds = HoldTracker(loop, kin, self.grounding, self.obstacles)
         self.regulators = {s: TactileRegulator(config.tactile_config) for s in Side}
         sc = config.safety
         n = 14 + 12
@@ -130,14 +129,14 @@ class SkillRunner:
             self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m, paths)
             prev_t = knot.t_s
             self._settle_grasps(schedule, k, closed, height_m)
-            self._update_holds(schedule, k, attempt)
+            self.holds.update(schedule, k, attempt)
             decision = self._verify(schedule, k, attempt, closed, height_m)
             self.loop.log.event(self.loop.t_s, "manipulation", f"keyframe {k} ({knot.step}): {decision.verdict.value}",
                                 {"reason": decision.reason})
             if decision.verdict is Verdict.FAILURE:
                 return AttemptOutcome(k, k, decision.reason)
-            self._drop_holds(schedule, k, attempt)
-            self._track_holds(schedule, k, attempt)
+            self.holds.drop(schedule, k, attempt)
+            self.holds.track(schedule, k, attempt)
         return AttemptOutcome(len(schedule.knots), None)
 
     # --- motion --------------------------------------------------------------------------------------
@@ -294,70 +293,6 @@ class SkillRunner:
             self._hold_regulated(closed, height_m, 5)
         reason = f"advanced after {self.config.max_uncertain} uncertain checks: {decision.reason}"
         return Decision(Verdict.SUCCESS, reason)
-
-    def _update_holds(self, schedule: Schedule, k: int, attempt: AttemptState) -> None:
-        """Measure what a hand that just closed holds (``T_ee_object`` now)."""
-        for side in schedule.sides:
-            if not schedule.hand_closed_after(side, k) or side in attempt.in_hand:
-                continue
-            kf = self._grasping_keyframe(schedule, side, k)
-            name = None if kf is None else kf.reference_object
-            estimate = self.loop.fresh_estimate(0.5)
-            if kf is not None and name is not None and name in estimate.poses:
-                T_ee, T_object = self._hand_and_object(side, name, kf, estimate.poses[name])
-                bounds = self.obstacles.get(name)
-                if bounds is not None and palm_distance(T_ee, T_object, bounds) > HOLD_REACH_M:
-                    continue  # a hand curled away from the object (a person's relaxed hand) holds nothing
-                attempt.in_hand[side] = (name, T_ee.inverse() @ T_object)
-                self.loop.log.event(self.loop.t_s, "manipulation", f"{side} hand holds {name}",
-                                    {"T_ee_object_xyz": list(attempt.in_hand[side][1].translation)})
-
-    def _drop_holds(self, schedule: Schedule, k: int, attempt: AttemptState) -> None:
-        """Forget the hold of a hand that opens after knot ``k``, once that knot is verified.
-
-        Until then the knot is checked through the grasp the Revo2 achieved: checked through the demonstrating
-        person's (the Revo2 holds Pour Water's bottle 6 cm elsewhere), a bottle standing where it was put read
-        as "left at its resting pose" and failed the place. The next knot, where the hand lets go, is still
-        re-grounded through it (``AttemptState.releasing``): through the person's grasp, the opening hand moved
-        5 cm and flung the cup it was putting down.
-        """
-        for side, (name, T_ee_object) in attempt.releasing.items():  # let go of on the way into knot k
-            attempt.put_down[name] = self.kin.forward(arm_q(self.loop.obs, side), str(side)) @ T_ee_object
-        attempt.releasing = {}
-        for side in schedule.sides:
-            if not schedule.hand_closed_after(side, k) and side in attempt.in_hand:
-                attempt.releasing[side] = attempt.in_hand.pop(side)
-
-    def _track_holds(self, schedule: Schedule, k: int, attempt: AttemptState) -> None:
-        """After a verified knot, measure again what each closed hand holds: the grasp as it is now.
-
-        The next knot's targets put the held object where the demonstration had it through this grasp, and
-        the verifier compares against it (a drop or a slip beyond its tolerance between two knots still
-        fails). Closed 8.5 cm along the fingers, the Revo2 drew the bottle 4 cm toward the palm and turned it
-        15 deg while lifting and pouring; replayed through the grasp measured at the closure, the bottle came
-        down on the table early (held 1-2 cm deeper and about 10 deg over than measured), tilted, and jammed.
-        """
-        estimate = self.loop.fresh_estimate(0.5)
-        for side, (name, T_ee_object) in list(attempt.in_hand.items()):
-            kf = self._grasping_keyframe(schedule, side, k)
-            if name not in estimate.poses or kf is None:
-                continue
-            T_ee, T_object = self._hand_and_object(side, name, kf, estimate.poses[name])
-            attempt.in_hand[side] = (name, T_ee.inverse() @ T_object)
-            moved_m, turned_rad = attempt.in_hand[side][1].distance_to(T_ee_object)
-            self.loop.log.event(self.loop.t_s, "manipulation", f"{side} hold of {name}: {1000 * moved_m:.0f} mm / "
-                                f"{np.rad2deg(turned_rad):.0f} deg since it was last measured")
-
-    def _hand_and_object(self, side: Side, name: str, kf: Keyframe, T_estimate: SE3) -> tuple[SE3, SE3]:
-        """The measured EE pose of ``side`` and the object's estimate at the spin it had at ``kf`` (robot frame)."""
-        T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
-        return T_ee, self.grounding.unspun(name, T_estimate, kf)
-
-    def _grasping_keyframe(self, schedule: Schedule, side: Side, k: int) -> Keyframe | None:
-        """``side``'s latest keyframe at knot ``k``: its reference is the object a closure there takes."""
-        times = [kf.t_s for kf in schedule.keyframes[side]]
-        before = [i for i, t in enumerate(times) if t <= schedule.knots[k].t_s + 1e-9]
-        return schedule.keyframes[side][before[-1]] if before else None
 
     def _settle_grasps(self, schedule: Schedule, k: int, closed: dict[Side, bool], height_m: float) -> None:
         """After a demonstrated closure, hold still while the fingers close to contact (tactile on only)."""

@@ -66,7 +66,7 @@ class ObjectBounds:
     round_about_z: bool = False
 
 
-def _geom_extremes(g: GeomDef) -> np.ndarray:
+def geom_extremes(g: GeomDef) -> np.ndarray:
     """(M, 3) extreme points of the geom in the object frame [m]: box corners, or rims of round geoms."""
     if g.shape == "box":
         local = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * np.asarray(g.size[:3])
@@ -83,10 +83,10 @@ def object_bounds(task: TaskDefinition) -> dict[str, ObjectBounds]:
     """Object name -> its bounding cylinder, for every movable task object with collision geoms."""
     out = {}
     for obj in task.objects:
-        pts = [_geom_extremes(g) for g in obj.geoms if g.collide]
+        pts = [geom_extremes(g) for g in obj.geoms if g.collide]
         for part in obj.parts:  # at the joint's zero
             R, t = part.T_object_part.rotation.as_matrix(), part.T_object_part.translation
-            pts += [_geom_extremes(g) @ R.T + t for g in part.geoms if g.collide]
+            pts += [geom_extremes(g) @ R.T + t for g in part.geoms if g.collide]
         if not pts:
             continue
         pts = np.concatenate(pts)
@@ -142,5 +142,5 @@ def segment_clearance(kin: ArmKinematics, side: str, q_from: np.ndarray, q_to: n
     return best, name
 
 
-__all__ = ["HAND_POINTS_EE", "HAND_POINT_RADIUS_M", "PALM_CENTRE_EE", "ObjectBounds", "hand_clearance",
-           "object_bounds", "palm_distance", "segment_clearance", "thumb_points"]
+__all__ = ["HAND_POINTS_EE", "HAND_POINT_RADIUS_M", "PALM_CENTRE_EE", "ObjectBounds", "geom_extremes",
+           "hand_clearance", "object_bounds", "palm_distance", "segment_clearance", "thumb_points"]

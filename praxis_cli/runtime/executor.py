@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -36,9 +36,11 @@ from praxis_cli.runtime.regrounding import mirror_skill
 from praxis_cli.runtime.result import RunResult, StepResult
 from praxis_cli.runtime.safety import CommandLimiter
 from praxis_cli.runtime.schedule import build_schedule
+from praxis_cli.runtime.standoff import fixture_slabs, forward_reference
 from praxis_cli.runtime.trajectory import JointLimits, plan_segment
 from praxis_cli.runtime.verifier import Verifier
 from praxis_cli.schema import Skill
+from praxis_cli.tasks import ObjectDef
 
 
 def task_objects(skills: Sequence[Skill]) -> tuple[str, ...]:
@@ -77,12 +79,14 @@ class Executor:
         navigation_perception: Estimator the planner sees targets through (None: ``perception``).
         obstacles: Object name -> bounding cylinder (``clearance.object_bounds(task)``) that empty hands keep
             clear of on their transit moves (None: no check).
+        fixture: The table the task stands at; calibration keeps the body clear of it (``standoff.py``) once it
+            is perceived (None: no standoff).
     """
 
     def __init__(self, backend: Backend, perception: ObjectPoseEstimator, planner: Planner, verifier: Verifier,
                  config: RunConfig = RunConfig(), log: RunLog | None = None,  # noqa: B008 - frozen
                  navigation_perception: ObjectPoseEstimator | None = None,
-                 obstacles: Mapping[str, ObjectBounds] | None = None) -> None:
+                 obstacles: Mapping[str, ObjectBounds] | None = None, fixture: ObjectDef | None = None) -> None:
         self.timed = TimedBackend(backend)
         self.config, self.planner, self.verifier = config, planner, verifier
         self.log = log or NullRunLog()
@@ -90,6 +94,7 @@ class Executor:
         self.navigation_perception = navigation_perception or perception
         self.kin = ArmKinematics()
         self.obstacles = dict(obstacles or {})
+        self.fixture = fixture
         self.events: list[tuple[float, str, str]] = []
         self.retries = 0
         self._last_camera_s = -math.inf
@@ -171,7 +176,7 @@ class Executor:
         t0 = self.loop.t_s
         if not self.config.calibrate:
             return StepResult("calibration", 2, True, detail="skipped (--no-calibration)")
-        cfg = self._calibration_config(skills)
+        cfg = self._calibration_config(skills, objects)
         calibrator = PostureCalibrator(cfg, self.loop.obs.base.height_m)
         period = max(1, int(round(1.0 / (cfg.rate_hz * CONTROL_DT_S))))
         command = BaseCommand(0.0, 0.0, 0.0, self.loop.state.height_m)
@@ -196,25 +201,44 @@ class Executor:
             self.loop.step(base=command)
         return StepResult("calibration", 2, False, duration_s=self.loop.t_s - t0, detail=f"timeout {cfg.timeout_s} s")
 
-    def _calibration_config(self, skills: Sequence[Skill]) -> CalibrationConfig:
-        """The calibration parameters with z_ref from the demonstration, lowered until the keyframes reach."""
+    def _calibration_config(self, skills: Sequence[Skill], objects: Sequence[str]) -> CalibrationConfig:
+        """The calibration parameters: z_ref and x_ref for this run.
+
+        z_ref is the demonstration's, lowered until the keyframes reach; x_ref is moved back where the body would
+        come too near the table at that height (``standoff.py``).
+        """
         cfg = self.config.calibration
         if cfg.z_ref_m is not None or not skills:
             return cfg
         z_ref = demo_object_height(skills[0])
         if z_ref is None:
             return cfg
+        x_ref = self._standoff(objects, z_ref)
         drop = 0.0
         if self.config.reach_height:
             feature = calibration_feature(demo_object_positions(skills[0]))
-            shift = (cfg.x_ref_m - feature.x, cfg.y_ref_m - feature.y)
-            choice = reach_drop(skills[0], self.kin, self.config.ik, shift, wrap_shift_m=self.config.wrap_shift_m,
-                                wrap_clearance_m=self.config.wrap_clearance_m, objects=self.obstacles)
+            choice = reach_drop(skills[0], self.kin, self.config.ik,
+                                lambda d: (x_ref(d) - feature.x, cfg.y_ref_m - feature.y),
+                                wrap_shift_m=self.config.wrap_shift_m, wrap_clearance_m=self.config.wrap_clearance_m,
+                                objects=self.obstacles)
             drop = choice.drop_m
             self._event("calibration", f"pelvis {100 * drop:.0f} cm below the demonstrated height: {choice.reached}/"
                         f"{choice.total} anchored keyframes reachable ({choice.reached_at_zero} without)",
                         {"drop_m": drop, "reached": choice.reached, "total": choice.total})
-        return replace(cfg, z_ref_m=z_ref + drop)
+        if x_ref(drop) > cfg.x_ref_m:
+            self._event("calibration", f"x_ref {x_ref(drop):.3f} m instead of {cfg.x_ref_m:.3f}: the body keeps "
+                        f"its standoff from the {self.fixture.name if self.fixture else 'fixture'}",
+                        {"x_ref_m": x_ref(drop)})
+        return replace(cfg, z_ref_m=z_ref + drop, x_ref_m=x_ref(drop))
+
+    def _standoff(self, objects: Sequence[str], z_ref: float) -> Callable[[float], float]:
+        """x_ref [m] as a function of the drop [m]: the paper's, or farther where the body would meet the fixture."""
+        cfg, estimate = self.config.calibration, self.loop.state.estimate
+        if self.fixture is None or self.fixture.name not in estimate.poses:
+            return lambda _drop: cfg.x_ref_m
+        now = calibration_feature(self._positions(estimate, objects))
+        slabs = fixture_slabs(self.fixture, estimate.poses[self.fixture.name])
+        return lambda drop: forward_reference(cfg.x_ref_m, now.x, slabs, z_ref + drop - now.z)
 
     # --- stage 3 -------------------------------------------------------------------------------------
     def _manipulate(self, skill: Skill) -> tuple[list[StepResult], str]:

@@ -12,7 +12,7 @@ calibration will put them (the feature at (x_ref, y_ref)), so the check sees the
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,7 +73,7 @@ def reach_drop(
     skill: Skill,
     kin: ArmKinematics,
     options: IKOptions,
-    planar_shift_m: Sequence[float] = (0.0, 0.0),
+    planar_shift_m: Sequence[float] | Callable[[float], Sequence[float]] = (0.0, 0.0),
     max_drop_m: float = 0.19,
     step_m: float = 0.02,
     margin_m: float = 0.04,
@@ -87,7 +87,8 @@ def reach_drop(
         skill: The skill.
         kin: Arm kinematics.
         options: IK settings (the run's own, so that the check and the execution agree).
-        planar_shift_m: (dx, dy) the calibration will move the objects by in the robot frame [m].
+        planar_shift_m: (dx, dy) the calibration will move the objects by in the robot frame [m], or a
+            function of the drop that gives it (the standoff from the table depends on the drop, ``standoff.py``).
         max_drop_m: Largest drop allowed (0.793 m standing down to HOMIE's 0.60 m) [m].
         step_m: Spacing of the candidate drops [m].
         margin_m: Extra drop beyond the smallest reaching one (within ``max_drop_m``), so that no keyframe sits
@@ -97,12 +98,16 @@ def reach_drop(
         objects: Object name -> bounds, for the runner's unrolling of wraps of round objects.
     """
     keyframes = _anchored(skill, wrap_shift_m, wrap_clearance_m, objects or {})
-    dx, dy = (float(v) for v in planar_shift_m)
+
+    def shift(drop: float) -> np.ndarray:
+        planar = planar_shift_m(drop) if callable(planar_shift_m) else planar_shift_m
+        return np.array([*(float(v) for v in planar), drop])
+
     drops = np.arange(0.0, max_drop_m + 1e-9, step_m)
     best: tuple[int, float] | None = None
     at_zero = 0
     for drop in drops:
-        n = _reached(kin, keyframes, np.array([dx, dy, drop]), options)
+        n = _reached(kin, keyframes, shift(float(drop)), options)
         at_zero = n if drop == 0.0 else at_zero
         if best is None or n > best[0]:
             best = (n, float(drop))
@@ -110,7 +115,7 @@ def reach_drop(
             break
     assert best is not None
     drop = min(best[1] + margin_m, max_drop_m) if best[0] == len(keyframes) else best[1]
-    reached = _reached(kin, keyframes, np.array([dx, dy, drop]), options) if drop != best[1] else best[0]
+    reached = _reached(kin, keyframes, shift(drop), options) if drop != best[1] else best[0]
     if reached < best[0]:
         drop, reached = best[1], best[0]
     return ReachChoice(drop, reached, len(keyframes), at_zero)

@@ -79,7 +79,8 @@ def make_perception(backend: Backend, task: TaskDefinition, options: SessionOpti
     if options.perception not in PERCEPTION_NAMES:
         raise InvalidInputError(f"perception is {options.perception!r}, expected one of {', '.join(PERCEPTION_NAMES)}")
     truth = getattr(backend, "object_poses", None)
-    oracle = OracleEstimator(truth, options.oracle, objects) if truth is not None else None
+    seen = (*objects, task.fixture.name)  # the table: calibration's standoff (runtime/standoff.py)
+    oracle = OracleEstimator(truth, options.oracle, seen) if truth is not None else None
     if options.perception == "oracle":
         if oracle is None:
             raise InvalidInputError(f"the {backend.name} backend has no ground truth, expected --perception camera")
@@ -97,7 +98,8 @@ def run_skills(backend: Backend, task: TaskDefinition, skills: list[Skill], conf
     log = McapRunLog(options.log_path, options.log_camera_period_s) if options.log_path else None
     try:
         executor = Executor(backend, perception, TargetSeekingPlanner(config.region), GeometricVerifier(), config,
-                            log, navigation_perception=nav, obstacles=object_bounds(task))
+                            log, navigation_perception=nav, obstacles=object_bounds(task),
+                            fixture=task.fixture)
         return executor.run(skills)
     finally:
         if log is not None:

@@ -16,6 +16,7 @@ import numpy as np
 from praxis_cli.geometry import SE3, Side, interpolate
 from praxis_cli.kinematics import ArmKinematics, IKResult
 from praxis_cli.runtime.attempt import AttemptState
+from praxis_cli.runtime.branches import ClearArmIK
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grasp_mapping import mapped_target
@@ -43,6 +44,7 @@ class KeyframeTargets:
     def __init__(self, loop: ControlLoop, config: RunConfig, kin: ArmKinematics,
                  obstacles: Mapping[str, ObjectBounds]) -> None:
         self.loop, self.config, self.kin, self.obstacles = loop, config, kin, obstacles
+        self.ik = ClearArmIK(kin, config.ik)
 
     def targets(self, schedule: Schedule, k: int, attempt: AttemptState,
                 start: dict[Side, np.ndarray]) -> tuple[dict[Side, np.ndarray] | None, str]:
@@ -166,25 +168,29 @@ class KeyframeTargets:
                                 f"{side} keyframe {i} ({step}): first choice out of reach, took {note}")
 
     def _first_solution(self, targets: list[SE3], side: Side, q0: np.ndarray) -> list[IKResult]:
-        """IK results for ``targets`` in turn, up to the first that converges."""
+        """IK results for ``targets`` in turn, up to the first that converges (clear of the body, ``branches.py``)."""
         results = []
         for T in targets:
-            results.append(self.kin.solve_ik(T, str(side), q0, self.config.ik))
-            if results[-1].success:
+            result, other_branch = self.ik.solve(T, side, q0)
+            results.append(result)
+            if other_branch:
+                self.loop.log.event(self.loop.t_s, "manipulation", f"{side} arm: another IK branch, the first one "
+                                    "collided with the body")
+            if result.success:
                 break
         return results
 
     def _reference_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
                         store: bool, schedule: Schedule) -> SE3 | None:
-        """The pose a keyframe is re-grounded on.
+        """The pose a keyframe is re-grounded on: the anchoring pose of ``name`` for keyframe ``i``.
 
-        Where the other hand will carry ``name`` at this knot, or else the perceived pose (anchored on its last
-        resting pose).
+        Where the other hand will carry ``name`` at this knot, the anchoring pose that its carried pose implies;
+        else the perceived pose (anchored on its last resting pose).
         """
         other = side.other
         held = attempt.in_hand.get(other)
         if held is not None and held[0] == name and other in attempt.knot_ee:
-            return attempt.knot_ee[other] @ held[1]
+            return _implied_anchor(attempt.knot_ee[other] @ held[1], schedule.keyframes[side], name, anchor_index, i)
         return self._object_pose(side, name, anchor_index, i, attempt, store, schedule)
 
     def _object_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
@@ -251,6 +257,20 @@ class KeyframeTargets:
         if bounds is None or not bounds.round_about_z or demo is None:
             return T_robot_object
         return align_spin(T_robot_object, demo.to_se3())
+
+
+def _implied_anchor(T_carried: SE3, keyframes: list[Keyframe], name: str, anchor_index: int, i: int) -> SE3:
+    """The anchoring pose of ``name`` for keyframe ``i`` implied by its pose ``T_carried`` at keyframe ``i``.
+
+    Keyframe ``i``'s ``ΔT`` is relative to the object's demonstrated pose at ``anchor_index`` (where it last
+    rested); the other hand carries it meanwhile. Re-grounded directly on the carried pose, the target moved by
+    the whole demonstrated carry: a Hand Over left-hand approach over the meeting point came out 33 cm above it.
+    So the carried pose is taken back to the anchor by the demonstrated motion between the two keyframes.
+    """
+    demo_i, demo_anchor = keyframes[i].object_poses.get(name), keyframes[anchor_index].object_poses.get(name)
+    if anchor_index == i or demo_i is None or demo_anchor is None:
+        return T_carried
+    return T_carried @ demo_i.to_se3().inverse() @ demo_anchor.to_se3()
 
 
 def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tuple[str, SE3] | None,

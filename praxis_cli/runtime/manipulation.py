@@ -148,7 +148,7 @@ class SkillRunner:
                 continue
             q0 = self.loop.state.arm[side]
             poses = approach_poses(self.kin.forward(q0, str(side)), self.kin.forward(targets[side], str(side)))
-            path = joint_path(self.kin, str(side), q0, poses, self.config.ik)
+            path = self._clear_path(side, q0, poses)
             if path is not None:
                 paths[side] = path
                 self.loop.log.event(self.loop.t_s, "manipulation", f"{side} keyframe {i}: straight approach",
@@ -168,10 +168,19 @@ class SkillRunner:
             halfway = self.kin.forward(0.5 * (q0 + q1), str(side))
             if halfway.rotation.angle_to(interpolate(T0, T1, 0.5).rotation) <= CARRY_STEP_RAD:
                 continue
-            path = joint_path(self.kin, str(side), q0, carry_poses(T0, T1), self.config.ik)
+            path = self._clear_path(side, q0, carry_poses(T0, T1))
             if path is not None:
                 paths[side] = path
         return paths
+
+    def _clear_path(self, side: Side, q0: np.ndarray, poses: list[SE3]) -> np.ndarray | None:
+        """``approach.joint_path`` from ``q0`` through ``poses``; None where it does not converge or hits the body.
+
+        The path stays on ``q0``'s IK branch, which may run into the torso where the target took another
+        (``branches.py``); the joint-space segment to the target is taken instead.
+        """
+        path = joint_path(self.kin, str(side), q0, poses, self.config.ik)
+        return None if path is None or self.grounding.ik.path_collides(side, path) else path
 
     def _entry_vias(self, targets: dict[Side, np.ndarray]) -> dict[Side, tuple[np.ndarray, ...]]:
         """Before the first knot, each arm far from its target goes over it first (``vias.py``)."""
@@ -198,7 +207,7 @@ class SkillRunner:
                 continue
             T_grasp = self.kin.forward(attempt.solved[side][i + 1], str(side))
             for T_pre in self._pregrasps(side, T_grasp, float(motors[side][1])):
-                path = joint_path(self.kin, str(side), targets[side], [T_pre], self.config.ik)  # on the line, tightly
+                path = self._clear_path(side, targets[side], [T_pre])  # on the line, tightly
                 if path is not None:
                     targets[side] = path[-1]
                     break

@@ -30,6 +30,9 @@ LINE_TOLERANCE_M = 3e-4
 """IK position tolerance of the approach samples [m]."""
 LINE_TOLERANCE_RAD = 3e-3
 """IK rotation tolerance of the approach samples [rad]."""
+MAX_PATH_STEP_RAD = 0.3
+"""Largest joint change between consecutive path samples [rad]: beyond it the IK jumped to another branch
+(a Pour Water carry path had a 1.73 rad step and its move took 65 s); healthy samples move 0.04-0.07 rad."""
 
 
 def is_grasp_approach(keyframes: list[Keyframe], i: int) -> bool:
@@ -89,7 +92,8 @@ def joint_path(kin: ArmKinematics, side: str, q_start: np.ndarray, poses: list[S
 
     Each sample is solved to ``LINE_TOLERANCE_M`` / ``LINE_TOLERANCE_RAD`` (the run's keyframe tolerance,
     2 mm, would let the line wobble by that much), falling back to ``options`` where that does not converge.
-    None when one of them does not converge at all (the caller keeps the joint-space segment).
+    None when one of them does not converge at all, or when the IK jumps to another branch between two samples
+    (a joint moves more than ``MAX_PATH_STEP_RAD``): the caller keeps the joint-space segment.
     """
     tight = replace(options, position_tolerance_m=min(options.position_tolerance_m, LINE_TOLERANCE_M),
                     rotation_tolerance_rad=min(options.rotation_tolerance_rad, LINE_TOLERANCE_RAD), max_restarts=0)
@@ -98,7 +102,7 @@ def joint_path(kin: ArmKinematics, side: str, q_start: np.ndarray, poses: list[S
         result = kin.solve_ik(T, side, q, tight)
         if not result.success:
             result = kin.solve_ik(T, side, q, options)
-        if not result.success:
+        if not result.success or np.abs(np.asarray(result.q) - q).max() > MAX_PATH_STEP_RAD:
             return None
         q = np.array(result.q)
         out.append(q)
@@ -109,5 +113,5 @@ def _distance(a: SE3, b: SE3) -> float:
     return float(np.linalg.norm(a.translation - b.translation))
 
 
-__all__ = ["APPROACH_M", "LINE_TOLERANCE_M", "LINE_TOLERANCE_RAD", "SAME_POSE_M", "STEP_M", "approach_poses",
-           "is_grasp_approach", "joint_path", "straight_samples"]
+__all__ = ["APPROACH_M", "LINE_TOLERANCE_M", "LINE_TOLERANCE_RAD", "MAX_PATH_STEP_RAD", "SAME_POSE_M", "STEP_M",
+           "approach_poses", "is_grasp_approach", "joint_path", "straight_samples"]

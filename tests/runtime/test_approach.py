@@ -4,17 +4,19 @@ import numpy as np
 import pytest
 
 from praxis_cli.geometry import SE3, Side
-from praxis_cli.kinematics import ArmKinematics
+from praxis_cli.kinematics import ArmKinematics, IKResult
 from praxis_cli.perception.objects.oracle import OracleConfig, OracleEstimator
 from praxis_cli.robots.g1 import NOMINAL_PELVIS_HEIGHT_M
 from praxis_cli.runtime.approach import (
     APPROACH_M,
     CARRY_STEP_M,
     CARRY_STEP_RAD,
+    MAX_PATH_STEP_RAD,
     STEP_M,
     approach_poses,
     carry_poses,
     is_grasp_approach,
+    joint_path,
 )
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.executor import Executor
@@ -118,3 +120,23 @@ def test_a_carry_moves_on_the_straight_line_with_the_rotation_slerped():
     for T in poses:  # every position on the segment
         v = T.translation - T0.translation
         assert np.linalg.norm(np.cross(v, d)) < 1e-12
+
+
+class _JumpingKinematics:
+    """Solves every pose, but the k-th solution lands ``jump_rad`` away on every joint (another IK branch)."""
+
+    def __init__(self, jump_at: int, jump_rad: float) -> None:
+        self.calls, self.jump_at, self.jump_rad = 0, jump_at, jump_rad
+
+    def solve_ik(self, target, side, q0, options):  # noqa: ANN001, ANN201
+        self.calls += 1
+        step = self.jump_rad if self.calls == self.jump_at else 0.01
+        return IKResult(True, np.asarray(q0, float) + step, 0.0, 0.0, 1, 0)
+
+
+def test_a_path_whose_ik_jumps_to_another_branch_is_refused():
+    poses = [SE3.identity()] * 6
+    q0 = np.zeros(7)
+    path = joint_path(_JumpingKinematics(4, 0.05), "right", q0, poses, RunConfig().ik)
+    assert path is not None and path.shape == (7, 7)
+    assert joint_path(_JumpingKinematics(4, MAX_PATH_STEP_RAD + 0.01), "right", q0, poses, RunConfig().ik) is None

@@ -92,17 +92,18 @@ def joint_path(kin: ArmKinematics, side: str, q_start: np.ndarray, poses: list[S
 
     Each sample is solved to ``LINE_TOLERANCE_M`` / ``LINE_TOLERANCE_RAD`` (the run's keyframe tolerance,
     2 mm, would let the line wobble by that much), falling back to ``options`` where that does not converge.
-    None when one of them does not converge at all, or when the IK jumps to another branch between two samples
-    (a joint moves more than ``MAX_PATH_STEP_RAD``): the caller keeps the joint-space segment.
+    None when one of them does not converge at all, or when the IK jumps to another branch between two of the
+    poses (a joint moves more than ``MAX_PATH_STEP_RAD``; the move onto the first pose may be any length, a
+    robot pre-grasp is one such move): the caller keeps the joint-space segment.
     """
     tight = replace(options, position_tolerance_m=min(options.position_tolerance_m, LINE_TOLERANCE_M),
                     rotation_tolerance_rad=min(options.rotation_tolerance_rad, LINE_TOLERANCE_RAD), max_restarts=0)
     q, out = np.asarray(q_start, float), [np.asarray(q_start, float)]
-    for T in poses:
+    for k, T in enumerate(poses):
         result = kin.solve_ik(T, side, q, tight)
         if not result.success:
             result = kin.solve_ik(T, side, q, options)
-        if not result.success or np.abs(np.asarray(result.q) - q).max() > MAX_PATH_STEP_RAD:
+        if not result.success or (k > 0 and np.abs(np.asarray(result.q) - q).max() > MAX_PATH_STEP_RAD):
             return None
         q = np.array(result.q)
         out.append(q)

@@ -140,3 +140,5 @@ def test_a_path_whose_ik_jumps_to_another_branch_is_refused():
     path = joint_path(_JumpingKinematics(4, 0.05), "right", q0, poses, RunConfig().ik)
     assert path is not None and path.shape == (7, 7)
     assert joint_path(_JumpingKinematics(4, MAX_PATH_STEP_RAD + 0.01), "right", q0, poses, RunConfig().ik) is None
+    onto_the_first = joint_path(_JumpingKinematics(1, 1.0), "right", q0, poses, RunConfig().ik)
+    assert onto_the_first is not None and np.allclose(onto_the_first[1], 1.0)

@@ -55,12 +55,12 @@ def test_camera_perception_completes_pour_water_through_hidden_markers():
     ("task_name", "seed"),
     [
         ("pour_water", None),
-        pytest.param("pour_water", 7, marks=pytest.mark.xfail(
-            reason="the bottle tips over as the hand closes on it (docs/RUNTIME.md, Known gaps)")),
+        ("pour_water", 7),
         pytest.param("hand_over", None, marks=pytest.mark.xfail(
-            reason="the left's top pinch drops the cup on the way to the tray (docs/RUNTIME.md, Known gaps)")),
+            reason="the left's top pinch loses the cup on the way to the tray (docs/RUNTIME.md, Known gaps)")),
         pytest.param("hand_over", 7, marks=pytest.mark.xfail(
-            reason="the cup tips 50 deg in the right hand on the way to the left (docs/RUNTIME.md, Known gaps)")),
+            reason="re-grounded on the cup after the approach, the right's closing keyframe lies 88 mm out of "
+                   "reach (not traced; docs/RUNTIME.md, Known gaps)")),
     ],
 )
 def test_task_completes_every_step_in_simulation(task_name, seed):

@@ -7,8 +7,10 @@ import pytest
 from mcap.reader import make_reader
 
 from praxis_cli import backends
+from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.interface import BackendOptions, StartPose
+from praxis_cli.runtime.reach import reach_drop
 from praxis_cli.runtime.session import SessionOptions, run_skills
 from praxis_cli.tasks import get_task, random_layout
 from tests.runtime.fakes import GraspingFake, task_skill
@@ -30,12 +32,20 @@ def test_sim_walks_3m_calibrates_and_lowers_the_pelvis_for_reach():
     assert any("below the demonstrated height" in e[2] for e in result.events)
 
 
-def test_sim_without_calibration_fails_with_an_unreachable_keyframe():
-    """At its standing height the pelvis is 14 cm above the demonstrated one: the pick keyframes lie 2.5-7 mm out
-    of reach (the arm goes as near as it can, ``RunConfig.reach_slack_m``), the hand-over's 6 cm."""
-    result = _sim_run("hand_over", RunConfig(navigate=False, calibrate=False, max_retries=0))
-    failed = next(s for s in result.steps if not s.success)
-    assert not result.success and "unreachable: IK did not converge" in failed.detail, failed
+def test_sim_without_calibration_stands_where_keyframes_are_out_of_reach_and_fails():
+    """At its standing height the pelvis is above the demonstrated one: 7 of the 29 object-anchored keyframes do
+    not converge there (22 do; 25 at a 2 cm drop), and the run fails.
+
+    Which way the pick fails varies: its keyframes lie at the edge of reach (in session 5 they missed by 2.5-7 mm;
+    in session 6 they were reached and the cup tipped in the hand).
+    """
+    config = RunConfig(navigate=False, calibrate=False, max_retries=0)
+    choice = reach_drop(task_skill("hand_over"), ArmKinematics(), config.ik, wrap_shift_m=config.wrap_shift_m,
+                        wrap_clearance_m=config.wrap_clearance_m)
+    assert choice.reached_at_zero < choice.reached <= choice.total
+    result = _sim_run("hand_over", config)
+    assert not result.success and not result.steps[2].success, result.steps
+    assert not any("below the demonstrated height" in e[2] for e in result.events)
 
 
 @pytest.mark.slow

@@ -23,6 +23,10 @@ from praxis_cli.schema import Keyframe
 
 HOLD_REACH_M = 0.06
 """A closed hand whose palm centre is farther than this from an object's bounds does not hold it [m]."""
+SEEN_S = 0.25
+"""A hold is measured again only from an estimate of the object at most this old [s]: with camera perception
+a bottle turned in the hand shows its marker's back, its last pose stays in the estimate, and re-measured
+against it the hold put Pour Water's pour keyframe 193 mm out of reach."""
 
 
 class HoldTracker:
@@ -77,8 +81,8 @@ class HoldTracker:
         estimate = self.loop.fresh_estimate(0.5)
         for side, (name, T_ee_object) in list(attempt.in_hand.items()):
             kf = grasping_keyframe(schedule, side, k)
-            if name not in estimate.poses or kf is None:
-                continue
+            if estimate.age(name, self.loop.t_s) > SEEN_S or kf is None:
+                continue  # not seen just now: its last pose is from before the hand carried it on
             T_ee, T_object = self._hand_and_object(side, name, kf, estimate.poses[name])
             attempt.in_hand[side] = (name, T_ee.inverse() @ T_object)
             moved_m, turned_rad = attempt.in_hand[side][1].distance_to(T_ee_object)
@@ -99,4 +103,4 @@ def grasping_keyframe(schedule: Schedule, side: Side, k: int) -> Keyframe | None
 
 
 
-__all__ = ["HOLD_REACH_M", "HoldTracker", "grasping_keyframe"]
+__all__ = ["HOLD_REACH_M", "SEEN_S", "HoldTracker", "grasping_keyframe"]

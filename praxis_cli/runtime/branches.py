@@ -5,10 +5,10 @@ warm-started solution can put an upper arm into the torso: at a Hand Over meetin
 right shoulder-yaw link lay against the torso, the arm stopped 6 cm short of its target, the cup was not where
 the left hand was sent, and the left closed on nothing. So a converged solution is checked for self-collision
 (pinocchio + coal, ``kinematics/collision.py``) against the body, the other arm hanging at zero and the hands
-open (the other arm's own contacts would otherwise veto every candidate);
-when it collides, seeded restarts look for a collision-free one (``kinematics.verify.solve_ik_collision_free``).
-A solution whose only contacts involve the hand or the wrist yaw link (which the EE pose fixes) is kept: no
-other branch can move them (two hands meeting at a hand-over are such a case).
+open (the other arm's own contacts would otherwise veto every candidate); when it collides, seeded restarts
+look for a collision-free one (``kinematics.verify.solve_ik_collision_free``). A solution whose only contacts
+involve the hand or the wrist yaw link is kept: the EE pose fixes them, so no other branch can move them.
+Contacts between the two arms are not checked.
 """
 
 from __future__ import annotations

@@ -234,9 +234,10 @@ class Executor:
     def _standoff(self, objects: Sequence[str], z_ref: float) -> Callable[[float], float]:
         """x_ref [m] as a function of the drop [m]: the paper's, or farther where the body would meet the fixture."""
         cfg, estimate = self.config.calibration, self.loop.state.estimate
-        if self.fixture is None or self.fixture.name not in estimate.poses:
+        positions = self._positions(estimate, objects)
+        if self.fixture is None or self.fixture.name not in estimate.poses or not positions:
             return lambda _drop: cfg.x_ref_m
-        now = calibration_feature(self._positions(estimate, objects))
+        now = calibration_feature(positions)
         slabs = fixture_slabs(self.fixture, estimate.poses[self.fixture.name])
         return lambda drop: forward_reference(cfg.x_ref_m, now.x, slabs, z_ref + drop - now.z)
 

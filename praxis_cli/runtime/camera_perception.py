@@ -1,7 +1,7 @@
 """Camera object perception: the task's ArUco markers in head-camera frames (rendered in sim), at a set rate.
 
 Uses the compile pipeline's detector (``praxis_cli.perception.objects.aruco``: OpenCV ArucoDetector, IPPE_SQUARE
-PnP, depth refinement) on each captured frame, then ``T_robot_object = T_robot_camera T_camera_marker
+PnP, the solution the depth image agrees with, depth refinement) on each captured frame, then ``T_robot_object = T_robot_camera T_camera_marker
 T_object_marker^-1`` (the marker with the largest image area wins when an object shows several).
 """
 
@@ -24,7 +24,9 @@ class CameraArucoEstimator:
         capture: Returns the current head-camera frame.
         markers: The task's markers (fixture included, if it should be seen).
         rate_hz: Detection rate [Hz].
-        use_depth: Refine marker distances with the depth image.
+        use_depth: Choose between the two PnP solutions of each marker by the depth image (the planar
+            ambiguity; the compile's tracker does the same) and refine its distance with it; a marker whose depth
+            agrees with neither is dropped.
     """
 
     name = "camera"
@@ -59,7 +61,7 @@ class CameraArucoEstimator:
         """``T_robot_object`` of every object with a detected marker in ``frame``."""
         import cv2
 
-        from praxis_cli.perception.objects.aruco import detect_markers, marker_pose, refine_with_depth
+        from praxis_cli.perception.objects.aruco import detect_markers, marker_pose, marker_pose_with_depth
 
         k = frame.intrinsics
         K = np.array([[k.fx, 0.0, k.cx], [0.0, k.fy, k.cy], [0.0, 0.0, 1.0]])
@@ -71,11 +73,10 @@ class CameraArucoEstimator:
                 spec = self._markers.get((dictionary, det.marker_id))
                 if spec is None:
                     continue
-                T = marker_pose(det.corners_px, spec.size_m, K, dist)
+                T = (marker_pose_with_depth(det.corners_px, spec.size_m, K, dist, frame.depth_mm) if self.use_depth
+                     else marker_pose(det.corners_px, spec.size_m, K, dist))
                 if T is None:
                     continue
-                if self.use_depth:
-                    T = refine_with_depth(T, det.corners_px, frame.depth_mm, K)
                 area = _area(det.corners_px)
                 if area > best.get(spec.object, (0.0, None))[0]:
                     best[spec.object] = (area, T @ np.linalg.inv(spec.T_object_marker))

@@ -1,8 +1,9 @@
 """Camera object perception: the task's ArUco markers in head-camera frames (rendered in sim), at a set rate.
 
 Uses the compile pipeline's detector (``praxis_cli.perception.objects.aruco``: OpenCV ArucoDetector, IPPE_SQUARE
-PnP, the solution the depth image agrees with, depth refinement) on each captured frame, then ``T_robot_object = T_robot_camera T_camera_marker
-T_object_marker^-1`` (the marker with the largest image area wins when an object shows several).
+PnP, the solution the depth image agrees with, depth refinement) on each captured frame, then
+``T_robot_object = T_robot_camera T_camera_marker T_object_marker^-1`` (the marker with the largest image area
+wins when an object shows several).
 """
 
 from __future__ import annotations

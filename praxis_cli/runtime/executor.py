@@ -225,10 +225,9 @@ class Executor:
             self._event("calibration", f"pelvis {100 * drop:.0f} cm below the demonstrated height: {choice.reached}/"
                         f"{choice.total} anchored keyframes reachable ({choice.reached_at_zero} without)",
                         {"drop_m": drop, "reached": choice.reached, "total": choice.total})
-        if x_ref(drop) > cfg.x_ref_m:
+        if x_ref(drop) > cfg.x_ref_m and self.fixture is not None:  # only a perceived fixture moves x_ref
             self._event("calibration", f"x_ref {x_ref(drop):.3f} m instead of {cfg.x_ref_m:.3f}: the body keeps "
-                        f"its standoff from the {self.fixture.name if self.fixture else 'fixture'}",
-                        {"x_ref_m": x_ref(drop)})
+                        f"its standoff from the {self.fixture.name}", {"x_ref_m": x_ref(drop)})
         return replace(cfg, z_ref_m=z_ref + drop, x_ref_m=x_ref(drop))
 
     def _standoff(self, objects: Sequence[str], z_ref: float) -> Callable[[float], float]:

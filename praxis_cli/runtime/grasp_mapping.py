@@ -169,9 +169,9 @@ def releasing(schedule: Schedule, side: Side, k: int) -> bool:
 
     There the thumb's rotation (ThumbAux) holds where it is until the fingers have opened: turned out of
     opposition meanwhile (1000 -> 95 in 0.6 s), it swung through where Pour Water's cup stood, which ended 9 cm
-    from where it was put; commanded to full
-    opposition, a thumb the load had pushed back to 680 sprang to 1000 as the grip loosened and flung the
-    bottle 7 cm. It turns to the demonstrated value on the way to the next knot, as the hand backs off.
+    from where it was put; commanded to full opposition, a thumb the load had pushed back to 680 sprang to 1000
+    as the grip loosened and flung the bottle 7 cm. It turns to the demonstrated value on the way to the next
+    knot, as the hand backs off.
     """
     return (k > 0 and float(schedule.motors(side, k - 1).sum()) >= CLOSED_SUM
             and float(schedule.motors(side, k).sum()) < CLOSED_SUM)

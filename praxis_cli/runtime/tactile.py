@@ -3,9 +3,9 @@
 Per finger i: contact c_i = [f_n,i > tau_n]; the grasp is stable once sum c_i >= M. Then the contact stiffness
 kappa = mean(Δf_n,i / Δx_n,i) over contacting fingers, the grasp force f* = clip(alpha kappa + beta, f_min,
 f_max), and per finger f*_n,i = min(max(f*, ||f_t,i|| / (mu_i - delta)), f_finger_max) (no slip under Coulomb
-friction, up to a ceiling: see below). The
-regulator acts on the hand motor commands after the demonstrated feed-forward closure: an integral law moves
-each contacting finger's motor by k_f (f*_n,i - f_n,i), at most ``band_units`` below the feed-forward command.
+friction, up to a ceiling: see below). The regulator acts on the hand motor commands after the demonstrated
+feed-forward closure: an integral law moves each contacting finger's motor by k_f (f*_n,i - f_n,i), at most
+``band_units`` below the feed-forward command.
 
 The opposed thumb is the anchor the four fingers press against: the integral law only closes it (toward f*),
 never opens it below its contact stop (below). By force balance it carries the sum of the finger forces, part

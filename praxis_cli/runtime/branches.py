@@ -14,6 +14,7 @@ Contacts between the two arms are not checked.
 from __future__ import annotations
 
 import functools
+from typing import NamedTuple
 
 import numpy as np
 
@@ -24,6 +25,20 @@ from praxis_cli.kinematics.verify import set_arm, solve_ik_collision_free
 
 BRANCH_ATTEMPTS = 8
 """Seeded restarts searched for a collision-free branch (compile's repair uses as many)."""
+
+
+class BranchResult(NamedTuple):
+    """An arm's IK result for one target.
+
+    Attributes:
+        ik: The IK result.
+        other_branch: Whether it is another branch than the warm-started solution (which hit the body).
+        clear: Whether a converged solution is clear of the body (False also when it did not converge).
+    """
+
+    ik: IKResult
+    other_branch: bool
+    clear: bool
 
 
 class ClearArmIK:
@@ -38,8 +53,10 @@ class ClearArmIK:
         """The self-collision checker (built on first use: its coal geometry takes a while)."""
         return self._checker or SelfCollisionChecker(cache_size=0)
 
-    def solve(self, target: SE3, side: Side, q0: np.ndarray) -> tuple[IKResult, bool]:
-        """The IK result for ``target`` and whether it took another branch to clear the body.
+    def solve(self, target: SE3, side: Side, q0: np.ndarray) -> BranchResult:
+        """The IK result for ``target``: the warm-started one, or another branch where that one hits the body.
+
+        When no branch is clear, the warm-started solution comes back with ``clear`` False.
 
         Args:
             target: ``T_robot_ee`` of ``side``.
@@ -47,11 +64,13 @@ class ClearArmIK:
             q0: Warm start (7,) [rad].
         """
         first = self.kin.solve_ik(target, str(side), q0, self.options)
-        if not first.success or not self.collides(side, first.q):
-            return first, False
+        if not first.success:
+            return BranchResult(first, False, False)
+        if not self.collides(side, first.q):
+            return BranchResult(first, False, True)
         result, free = solve_ik_collision_free(self.kin, self.checker, target, str(side), q0, zero_configuration(),
                                                self.options, attempts=BRANCH_ATTEMPTS, candidates=1)
-        return (result, True) if free else (first, False)
+        return BranchResult(result, True, True) if free else BranchResult(first, False, False)
 
     def collides(self, side: Side, q: np.ndarray) -> bool:
         """Whether ``side``'s arm at ``q`` (7,) [rad] touches the body (the other arm hanging, hands open)."""
@@ -68,4 +87,4 @@ class ClearArmIK:
         return any(self.collides(side, q) for q in path[1:])
 
 
-__all__ = ["BRANCH_ATTEMPTS", "ClearArmIK"]
+__all__ = ["BRANCH_ATTEMPTS", "BranchResult", "ClearArmIK"]

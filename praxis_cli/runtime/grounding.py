@@ -9,14 +9,16 @@ when the demonstrated spin is out of reach. IK is warm-started from the arm's pr
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 
 from praxis_cli.geometry import SE3, Side, interpolate
 from praxis_cli.kinematics import ArmKinematics, IKResult
 from praxis_cli.runtime.attempt import AttemptState
-from praxis_cli.runtime.branches import ClearArmIK
+from praxis_cli.runtime.branches import BranchResult, ClearArmIK
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grasp_mapping import mapped_target
@@ -36,6 +38,21 @@ AWAY_M = 0.15
 """An open hand farther than this from its reference object is waiting, not interacting with it [m]."""
 OCCLUDER_M = 0.2
 """A hand whose EE is this close to an object's last grounded pose may be what hides its marker [m]."""
+CLEAR_SEARCH_LIMIT = 8
+"""Targets that converge only into the body passed over, at most, for a later one clear of it."""
+
+
+class _Option(NamedTuple):
+    """An EE target for a keyframe, what it gives up (``note``, "" for the first choice) and its spin [rad]."""
+
+    T_robot_ee: SE3
+    note: str
+    spin: float | None
+
+
+class _Chosen(NamedTuple):
+    option: _Option
+    result: BranchResult
 
 
 class KeyframeTargets:
@@ -80,29 +97,18 @@ class KeyframeTargets:
         kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
         warm = _previous(attempt.solved[side], i)
         q0 = warm if warm is not None else self.loop.state.arm[side]
-        tried: list[IKResult] = []
         if anchor.object is None or anchor.T_object_ee is None:
-            results = self._first_solution([kf.T_robot_ee.to_se3()], side, q0)
-            tried += results
+            options = [_Option(kf.T_robot_ee.to_se3(), "", None)]
         else:
             T_object = self._reference_pose(side, anchor.object, anchor.anchor_index, i, attempt, store, schedule)
             if T_object is None:
                 return (f"stale perception: {anchor.object} not seen for {self.config.safety.stale_perception_s} s "
                         f"({side} keyframe {i}, {kf.step})")
-            key = (side, anchor.object)
-            for spin in self._spins(key, attempt):
-                T_spun = T_object @ SE3.from_rpy_xyz((0.0, 0.0, spin), (0.0, 0.0, 0.0))
-                candidates = self._candidates(schedule, side, i, attempt, T_spun)
-                results = self._first_solution([T for T, _ in candidates], side, q0)
-                tried += results
-                if results[-1].success:
-                    self._log_fallback(candidates[len(results) - 1][1], side, i, kf.step)
-                    if spin != attempt.spins.get(key, 0.0):
-                        attempt.spins[key] = spin
-                        self.loop.log.event(self.loop.t_s, "manipulation", f"{side} grasps {anchor.object} turned "
-                                            f"{np.rad2deg(spin):.0f} deg about its axis (keyframe {i} reachable)")
-                    break
-        result = results[-1] if results[-1].success else self._near_reach(tried, side, i, kf.step)
+            options = self._options(schedule, side, i, attempt, T_object)
+        chosen, tried = self._choose(options, side, q0)
+        if chosen is not None:
+            self._log_choice(chosen, side, i, kf.step, (side, anchor.object or ""), attempt)
+        result = chosen.result.ik if chosen is not None else self._near_reach(tried, side, i, kf.step)
         if result is None:
             first = tried[0]
             return (f"{side} keyframe {i} ({kf.step}) unreachable: IK did not converge, "
@@ -153,6 +159,9 @@ class KeyframeTargets:
         held = attempt.hold(side)
         T_centric = _through_held_object(kf, anchor, T_object, held, T_wrist)
         candidates = [(T_centric, "")]
+        released = attempt.released.get(side)
+        if held is None and released is not None and released[0] == anchor.object and not _away_from(anchor, True):
+            candidates.insert(0, (_release_relative(kf, released), ""))
         if held is not None and T_centric is not T_wrist:
             held_bounds = self.obstacles.get(held[0])
             round_held = held_bounds is not None and held_bounds.round_about_z
@@ -162,23 +171,53 @@ class KeyframeTargets:
             candidates.append((kf.T_robot_ee.to_se3(), "the demonstrated waiting pose"))
         return _distinct(candidates)
 
-    def _log_fallback(self, note: str, side: Side, i: int, step: str) -> None:
-        if note:
-            self.loop.log.event(self.loop.t_s, "manipulation",
-                                f"{side} keyframe {i} ({step}): first choice out of reach, took {note}")
+    def _options(self, schedule: Schedule, side: Side, i: int, attempt: AttemptState,
+                 T_object: SE3) -> list[_Option]:
+        """Every EE target for keyframe i, in order of preference: per spin about a round object, its candidates."""
+        out = []
+        for spin in self._spins((side, schedule.anchors[side][i].object or ""), attempt):
+            T_spun = T_object @ SE3.from_rpy_xyz((0.0, 0.0, spin), (0.0, 0.0, 0.0))
+            out += [_Option(T, note, spin) for T, note in self._candidates(schedule, side, i, attempt, T_spun)]
+        return out
 
-    def _first_solution(self, targets: list[SE3], side: Side, q0: np.ndarray) -> list[IKResult]:
-        """IK results for ``targets`` in turn, up to the first that converges (clear of the body, ``branches.py``)."""
-        results = []
-        for T in targets:
-            result, other_branch = self.ik.solve(T, side, q0)
-            results.append(result)
-            if other_branch:
-                self.loop.log.event(self.loop.t_s, "manipulation", f"{side} arm: another IK branch, the first one "
-                                    "collided with the body")
-            if result.success:
+    def _choose(self, options: list[_Option], side: Side, q0: np.ndarray) -> tuple[_Chosen | None, list[IKResult]]:
+        """The first option whose IK converges clear of the body, else the first that converges (or None).
+
+        Options that converge only into the body (``branches.ClearArmIK``) are passed over for a later clear one,
+        for at most ``CLEAR_SEARCH_LIMIT`` of them: commanded into the torso, the G1's right arm stopped 5-6 cm short
+        of a Hand Over meeting point (its shoulder-yaw link 3.5 cm deep by the coal model), where the held cup
+        turned about its axis gives other wrist poses. Returns the choice and every IK result tried.
+        """
+        tried: list[IKResult] = []
+        fallback: _Chosen | None = None
+        passed = 0
+        for option in options:
+            result = self.ik.solve(option.T_robot_ee, side, q0)
+            tried.append(result.ik)
+            if not result.ik.success:
+                continue
+            if result.clear:
+                return _Chosen(option, result), tried
+            fallback = fallback or _Chosen(option, result)
+            passed += 1
+            if passed >= CLEAR_SEARCH_LIMIT:
                 break
-        return results
+        return fallback, tried
+
+    def _log_choice(self, chosen: _Chosen, side: Side, i: int, step: str, key: tuple[Side, str],
+                    attempt: AttemptState) -> None:
+        """Log what the chosen option gave up, its other IK branch or its contact, and a changed spin."""
+        log = functools.partial(self.loop.log.event, self.loop.t_s, "manipulation")
+        if chosen.option.note:
+            log(f"{side} keyframe {i} ({step}): first choice out of reach, took {chosen.option.note}")
+        if chosen.result.other_branch:
+            log(f"{side} arm: another IK branch, the first one collided with the body")
+        elif not chosen.result.clear:
+            log(f"{side} keyframe {i} ({step}): no IK solution clear of the body")
+        spin = chosen.option.spin
+        if spin is not None and spin != attempt.spins.get(key, 0.0):
+            attempt.spins[key] = spin
+            log(f"{side} grasps {key[1]} turned {np.rad2deg(spin):.0f} deg about its axis (keyframe {i} reachable)")
 
     def _reference_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
                         store: bool, schedule: Schedule) -> SE3 | None:
@@ -271,6 +310,19 @@ def _implied_anchor(T_carried: SE3, keyframes: list[Keyframe], name: str, anchor
     if anchor_index == i or demo_i is None or demo_anchor is None:
         return T_carried
     return T_carried @ demo_i.to_se3().inverse() @ demo_anchor.to_se3()
+
+
+def _release_relative(kf: Keyframe, released: tuple[str, SE3, SE3]) -> SE3:
+    """Keyframe ``kf``'s EE target as the demonstrated motion from where the hand let go of the object.
+
+    The Revo2 held the object elsewhere in the hand than the person did (deeper along the fingers, turned), so
+    the hand, once open, is not where the person's relation to the object puts it. Re-grounded on that relation,
+    the opened right hand moved 6 cm sideways at a Hand Over meeting point and pulled the cup out of the left
+    hand that had just taken it. The motion from the demonstrated pose where the hand had opened,
+    ``W_open^-1 W_kf`` (EE frame), applied to the measured pose there, backs off as the person did.
+    """
+    _, T_open, T_open_demo = released
+    return T_open @ T_open_demo.inverse() @ kf.T_robot_ee.to_se3()
 
 
 def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tuple[str, SE3] | None,

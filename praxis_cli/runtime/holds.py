@@ -50,6 +50,7 @@ class HoldTracker:
                 if bounds is not None and palm_distance(T_ee, T_object, bounds) > HOLD_REACH_M:
                     continue  # a hand curled away from the object (a person's relaxed hand) holds nothing
                 attempt.in_hand[side] = (name, T_ee.inverse() @ T_object)
+                attempt.released.pop(side, None)
                 self.loop.log.event(self.loop.t_s, "manipulation", f"{side} hand holds {name}",
                                     {"T_ee_object_xyz": list(attempt.in_hand[side][1].translation)})
 
@@ -60,10 +61,15 @@ class HoldTracker:
         person's (the Revo2 holds Pour Water's bottle 6 cm elsewhere), a bottle standing where it was put read
         as "left at its resting pose" and failed the place. The next knot, where the hand lets go, is still
         re-grounded through it (``AttemptState.releasing``): through the person's grasp, the opening hand moved
-        5 cm and flung the cup it was putting down.
+        5 cm and flung the cup it was putting down. Once it has opened, the hand's later keyframes near the
+        object start from where it is (``AttemptState.released``).
         """
         for side, (name, T_ee_object) in attempt.releasing.items():  # let go of on the way into knot k
-            attempt.put_down[name] = self.kin.forward(arm_q(self.loop.obs, side), str(side)) @ T_ee_object
+            T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
+            attempt.put_down[name] = T_ee @ T_ee_object
+            kf = grasping_keyframe(schedule, side, k)
+            if kf is not None:
+                attempt.released[side] = (name, T_ee, kf.T_robot_ee.to_se3())
         attempt.releasing = {}
         for side in schedule.sides:
             if not schedule.hand_closed_after(side, k) and side in attempt.in_hand:

@@ -24,8 +24,8 @@ def ik() -> ClearArmIK:
 def test_a_solution_into_the_torso_gives_way_to_a_clear_branch_at_the_same_pose(ik):
     T = ik.kin.forward(Q_INTO_TORSO, "right")
     assert ik.collides(Side.RIGHT, Q_INTO_TORSO)
-    result, other_branch = ik.solve(T, Side.RIGHT, Q_INTO_TORSO)
-    assert other_branch and result.success and not ik.collides(Side.RIGHT, result.q)
+    result, other_branch, clear = ik.solve(T, Side.RIGHT, Q_INTO_TORSO)
+    assert other_branch and clear and result.success and not ik.collides(Side.RIGHT, result.q)
     moved_m, turned_rad = ik.kin.forward(result.q, "right").distance_to(T)
     assert moved_m <= ik.options.position_tolerance_m and turned_rad <= ik.options.rotation_tolerance_rad
 
@@ -41,12 +41,15 @@ def test_clear_solutions_are_the_plain_ik_ones(ik):
         T = ik.kin.forward(q, "left")
         warm = ik.kin.nominal("left")
         plain = ik.kin.solve_ik(T, "left", warm, ik.options)
-        result, other_branch = ik.solve(T, Side.LEFT, warm)
+        result, other_branch, clear = ik.solve(T, Side.LEFT, warm)
         if not plain.success or not ik.collides(Side.LEFT, plain.q):
             assert not other_branch and np.array_equal(result.q, plain.q)
+            assert clear == plain.success
         elif other_branch:
             changed += 1
-            assert result.success and not ik.collides(Side.LEFT, result.q)
+            assert clear and result.success and not ik.collides(Side.LEFT, result.q)
+        else:
+            assert not clear and np.array_equal(result.q, plain.q)
     assert changed >= 1
 
 

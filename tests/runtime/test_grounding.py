@@ -1,19 +1,24 @@
-"""Keyframe targets (runtime/grounding.py): the spins tried on round objects, near reach."""
+"""Keyframe targets (runtime/grounding.py): spins on round objects, near reach, clear IK, release-relative."""
 
 import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import IKResult
 from praxis_cli.runtime.attempt import AttemptState
+from praxis_cli.runtime.branches import BranchResult
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grounding import (
+    CLEAR_SEARCH_LIMIT,
     HELD_SPINS_DEG,
     HELD_TILT_SHARES,
     SPIN_TRIES_DEG,
     KeyframeTargets,
     _held_fallbacks,
+    _Option,
+    _release_relative,
 )
+from praxis_cli.schema import Keyframe, Pose
 
 
 def _targets() -> KeyframeTargets:
@@ -119,3 +124,64 @@ def test_an_unseen_object_let_go_of_is_where_the_hand_left_it():
     assert t._put_down_pose("bottle", AttemptState(put_down={"bottle": placed})) is placed
     assert t._put_down_pose("cup", AttemptState(put_down={"bottle": placed})) is None
     assert loop.log.events == ["bottle not seen: where it was let go of"]
+
+
+class _ScriptedIK:
+    """ClearArmIK stand-in: each target (by its x [m]) gives a scripted (converged, clear) result."""
+
+    def __init__(self, outcomes: dict[float, tuple[bool, bool]]) -> None:
+        self.outcomes, self.asked = outcomes, []
+
+    def solve(self, T: SE3, side: Side, q0: np.ndarray) -> BranchResult:
+        x = round(float(T.translation[0]), 3)
+        self.asked.append(x)
+        converged, clear = self.outcomes[x]
+        return BranchResult(IKResult(converged, np.full(7, x), 0.0, 0.0, 10, 1), False, clear)
+
+
+def _options(*xs: float) -> list:
+    return [_Option(SE3.from_translation((x, 0.0, 0.0)), f"option {x}", None) for x in xs]
+
+
+def test_a_target_clear_of_the_body_wins_over_an_earlier_one_that_only_converges_into_it():
+    t = _targets()
+    t.ik = _ScriptedIK({0.1: (True, False), 0.2: (False, False), 0.3: (True, True), 0.4: (True, True)})
+    chosen, tried = t._choose(_options(0.1, 0.2, 0.3, 0.4), Side.RIGHT, np.zeros(7))
+    assert chosen.option.note == "option 0.3" and chosen.result.clear
+    assert t.ik.asked == [0.1, 0.2, 0.3] and len(tried) == 3
+
+
+def test_without_a_clear_target_the_first_converged_one_stands_and_the_search_is_bounded():
+    t = _targets()
+    xs = [round(0.01 * (k + 1), 3) for k in range(CLEAR_SEARCH_LIMIT + 3)]
+    t.ik = _ScriptedIK({0.001: (False, False), **{x: (True, False) for x in xs}})
+    chosen, tried = t._choose(_options(0.001, *xs), Side.RIGHT, np.zeros(7))
+    assert chosen.option.note == f"option {xs[0]}" and not chosen.result.clear
+    assert len(tried) == 1 + CLEAR_SEARCH_LIMIT  # stops after the limit of converged-into-the-body targets
+    t.ik = _ScriptedIK({0.001: (False, False)})
+    assert t._choose(_options(0.001), Side.RIGHT, np.zeros(7))[0] is None
+
+
+def test_after_letting_go_the_hand_moves_as_demonstrated_from_where_it_opened():
+    """The release-relative target is the demonstrated motion since the opening, in the EE frame, applied to
+    the measured pose there: it is the measured pose at the opening keyframe and keeps every demonstrated
+    displacement's length and its direction relative to the hand."""
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        W_open, W_kf, T_open = _random_pose(rng), _random_pose(rng), _random_pose(rng)
+        kf_open = _kf_at(W_open)
+        assert _release_relative(kf_open, ("cup", T_open, W_open)).distance_to(T_open)[0] < 1e-12
+        target = _release_relative(_kf_at(W_kf), ("cup", T_open, W_open))
+        moved_demo, turned_demo = W_kf.distance_to(W_open)
+        moved, turned = target.distance_to(T_open)
+        assert abs(moved - moved_demo) < 1e-9 and abs(turned - turned_demo) < 1e-9
+        local_demo = W_open.rotation.inverse() @ (W_kf.translation - W_open.translation)
+        local = T_open.rotation.inverse() @ (target.translation - T_open.translation)
+        assert np.allclose(local, local_demo, atol=1e-9)
+
+
+def _kf_at(T_robot_ee: SE3) -> Keyframe:
+    return Keyframe(t_s=0.0, frame_index=0, step="hand over", interaction="motion",
+                    T_robot_ee=Pose.from_se3(T_robot_ee), reference_object="cup",
+                    T_object_ee=Pose.from_se3(SE3.identity()), object_poses={}, hand_angles_deg=[0.0] * 11,
+                    motor_commands=[0] * 6, ik=None, verification=None)

@@ -7,7 +7,7 @@ import numpy as np
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.perception.objects.base import ObjectEstimate
 from praxis_cli.runtime.attempt import AttemptState
-from praxis_cli.runtime.holds import SEEN_S, HoldTracker
+from praxis_cli.runtime.holds import SEEN_S, HoldTracker, grasping_keyframe
 from praxis_cli.runtime.schedule import build_schedule
 from tests.runtime.fakes import task_skill
 
@@ -60,3 +60,26 @@ def test_a_hold_is_measured_again_from_a_fresh_sight():
 def test_a_hold_is_kept_when_the_object_was_last_seen_before_the_carry():
     """The bottle's last pose from before it turned its marker away would put the hold where the hand was."""
     assert np.allclose(_tracked(SEEN_S + 0.5).translation, 0.0)
+
+
+def test_a_hand_that_let_go_remembers_where_it_opened_until_it_closes_again():
+    """``drop`` at the knot after the opening records the measured EE and that keyframe's demonstrated pose;
+    the next hold of that hand forgets it."""
+    schedule = build_schedule(task_skill("pour_water"))
+    opening = next(k for k in range(1, len(schedule.knots)) if schedule.hand_closed_after(Side.RIGHT, k - 1)
+                   and not schedule.hand_closed_after(Side.RIGHT, k))
+    tracker = HoldTracker(_Loop(ObjectEstimate(10.0, {}, {})), _Kin(), _Grounding(), {})  # type: ignore[arg-type]
+    attempt = AttemptState(in_hand={Side.RIGHT: ("bottle", SE3.from_translation((0.0, 0.0, 0.1)))})
+    tracker.drop(schedule, opening, attempt)
+    assert Side.RIGHT in attempt.releasing and not attempt.released
+    tracker.drop(schedule, opening + 1, attempt)
+    name, T_open, T_open_demo = attempt.released[Side.RIGHT]
+    kf = grasping_keyframe(schedule, Side.RIGHT, opening + 1)
+    assert name == "bottle" and T_open.distance_to(SE3.identity())[0] == 0.0
+    assert T_open_demo.distance_to(kf.T_robot_ee.to_se3())[0] == 0.0
+    assert np.allclose(attempt.put_down["bottle"].translation, (0.0, 0.0, 0.1))
+    closing = next(k for k in range(len(schedule.knots)) if schedule.hand_closed_after(Side.RIGHT, k))
+    tracker.loop.estimate = ObjectEstimate(10.0, {"bottle": SE3.identity()}, {"bottle": 10.0})
+    attempt.in_hand = {}
+    tracker.update(schedule, closing, attempt)
+    assert Side.RIGHT in attempt.in_hand and Side.RIGHT not in attempt.released

@@ -154,6 +154,13 @@ def back_off(T_robot_wrist: SE3, distance_m: float = 0.10, lift_m: float = 0.06)
     return SE3.from_rotation_translation(T_robot_wrist.rotation, T_robot_wrist.translation + offset)
 
 
+def slid_back(T_robot_wrist: SE3, distance_m: float = 0.08, lift_m: float = 0.02) -> SE3:
+    """The pose ``distance_m`` [m] back along the fingers (toward the wrist) and ``lift_m`` [m] up."""
+    fingers = T_robot_wrist.rotation.as_matrix()[:, 0]
+    offset = -distance_m * fingers + (0.0, 0.0, lift_m)
+    return SE3.from_rotation_translation(T_robot_wrist.rotation, T_robot_wrist.translation + offset)
+
+
 def lifted(T: SE3, dz_m: float) -> SE3:
     """The same pose ``dz_m`` [m] higher (robot z)."""
     return SE3.from_rotation_translation(T.rotation, T.translation + (0.0, 0.0, dz_m))
@@ -167,21 +174,30 @@ def reach_and_grasp(
     fingers: tuple[float, ...],
     *,
     attach: bool = True,
+    approach_m: tuple[float, float] = (0.10, 0.06),
 ) -> None:
-    """Approach (pre-grasp, then the grasp pose with a short settle) and close the fingers."""
+    """Approach (pre-grasp, then the grasp pose with a short settle) and close the fingers.
+
+    ``approach_m``: the pre-grasp's distance back along the palm normal and its lift [m] (``back_off``).
+    """
     from praxis_cli.tasks.presets import PREGRASP
 
-    ch.move(side, back_off(T_robot_grasp), REACH_S, PREGRASP)
+    ch.move(side, back_off(T_robot_grasp, *approach_m), REACH_S, PREGRASP)
     ch.move(side, T_robot_grasp, 0.8)
     ch.wait(side, 0.2)
     ch.grasp(side, obj, fingers, attach=attach)
 
 
-def retreat(ch: Choreography, side: Side, obj: str | None, rest: SE3) -> None:
-    """Open the hand (releasing ``obj`` unless None), back off along the palm normal, go to ``rest``."""
+def retreat(ch: Choreography, side: Side, obj: str | None, rest: SE3, *, along_fingers: bool = False) -> None:
+    """Open the hand (releasing ``obj`` unless None), back off, go to ``rest``.
+
+    The hand backs off along the palm normal, or with ``along_fingers`` back toward the wrist (``slid_back``):
+    the way out of a side wrap whose thumb reaches around behind the object.
+    """
     if obj is None:
         ch.move(side, ch.hands[side].last.T_robot_wrist, GRASP_S, OPEN)
     else:
         ch.release(side, obj)
-    ch.move(side, back_off(ch.hands[side].last.T_robot_wrist), 0.7)
+    T_open = ch.hands[side].last.T_robot_wrist
+    ch.move(side, slid_back(T_open) if along_fingers else back_off(T_open), 0.7)
     ch.move(side, rest, REACH_S)

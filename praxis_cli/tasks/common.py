@@ -13,10 +13,10 @@ CUP_HEIGHT_M = 0.08
 _PAPER = (0.95, 0.95, 0.92, 1.0)
 
 
-def cup_geoms() -> tuple[GeomDef, ...]:
-    """A paper cup ~8 cm tall, ~7 cm across: a 2 mm floor and a 16-segment wall (open top)."""
+def cup_geoms(height_m: float = CUP_HEIGHT_M) -> tuple[GeomDef, ...]:
+    """A paper cup ``height_m`` [m] tall (~8 cm), ~7 cm across: a 2 mm floor and a 16-segment wall (open top)."""
     floor = cylinder(CUP_RADIUS_M, 0.001, (0.0, 0.0, 0.001), _PAPER)
-    return (floor, *ring_wall(CUP_RADIUS_M, 0.002, 0.0, CUP_HEIGHT_M, _PAPER))
+    return (floor, *ring_wall(CUP_RADIUS_M, 0.002, 0.0, height_m, _PAPER))
 
 
 def cup_marker(marker_id: int) -> MarkerDef:

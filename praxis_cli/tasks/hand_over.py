@@ -2,6 +2,12 @@
 
 Paper appendix: 5 steps: pick cup (R), close to left hand (R), hand over (L&R), move to tray (L),
 place cup (L).
+
+The cup is a tall (14 cm) paper cup: each hand wraps it from its own side, the right low and the left high.
+Two Revo2 hands, each a flat 8.6 x 7.8 cm palm with fingers stacked across it, do not fit on an 8 cm cup at
+once: over 33 simulated layouts the 8 cm cup was handed over 17 times and carried to the tray none (the
+left's pinch from above closed over the right's fingers, which stayed on the cup). On the 14 cm cup the two
+wraps lie one above the other (docs/RUNTIME.md, "Hand Over").
 """
 
 from __future__ import annotations
@@ -11,28 +17,28 @@ from praxis_cli.tasks.base import Layout, ObjectDef, StepDef, TaskDefinition
 from praxis_cli.tasks.choreography import (
     CARRY_S,
     Choreography,
+    back_off,
     hand_off,
     lifted,
     reach_and_grasp,
     retreat,
 )
-from praxis_cli.tasks.common import paper_cup, rest_pose
+from praxis_cli.tasks.common import CUP_RADIUS_M, cup_geoms, cup_marker, rest_pose
 from praxis_cli.tasks.demo import DemoScript
 from praxis_cli.tasks.fixtures import T_ROBOT_TABLE, TABLE_TOP_Z, on_table, table
-from praxis_cli.tasks.presets import PINCH, POWER
+from praxis_cli.tasks.grasps import side_grasp
+from praxis_cli.tasks.presets import POWER, PREGRASP
 from praxis_cli.tasks.shapes import facing_up, marker, open_box
-from praxis_cli.tasks.thumb_side import relaxed_retreat, yawed
 
 TRAY_SIZE = (0.26, 0.20, 0.03)
-# The left hand's rim grasp turned so its fingers point to the right (-y): the head camera sees its thumb
-# side (seen from the back with the fingers away from it, it was labelled a right palm in 32 of 51 frames).
-LEFT_TOP_YAW_DEG = -70.0
-# The left hand's approach pose above the meeting point: turned, its fingertips pass over the right hand's
-# fingers by 0.6 cm at 7 cm up and 1.1 cm at 10 cm; 8 cm, since at 10 cm the turned wrist lay 6 mm out of the
-# G1 arm's reach.
-APPROACH_LIFT_M = 0.08
-TRAY_YAW_DEG = -35.0
-"""The left hand's turn over the tray [deg] (see ``demo_script``)."""
+TALL_CUP_HEIGHT_M = 0.14
+RIGHT_GRASP_HEIGHT_M = 0.045
+"""The right hand's wrap, palm upright: its fingers cover the cup from its floor to about 8.5 cm."""
+LEFT_GRASP_HEIGHT_M = 0.10
+"""The left hand's wrap, rolled 60 deg over the rim (the robot runs it upright: ``grasp_mapping.unrolled``)."""
+PICK_APPROACH_M = (0.14, 0.06)
+"""The right's pre-grasp, back along the palm normal and up [m]: 10 cm back, the Revo2 thumb turning into
+opposition (9.6 cm out of the palm) reached the upright palm's tall cup and knocked it over."""
 
 
 def _tray() -> ObjectDef:
@@ -40,6 +46,16 @@ def _tray() -> ObjectDef:
     geoms = open_box(TRAY_SIZE, 0.004, (0.25, 0.45, 0.75, 1.0))
     m = marker(3, 0.03, facing_up((-0.085, -0.065, 0.0045)))
     return ObjectDef("tray", "plastic tray", geoms, 0.15, 0.6, (m,))
+
+
+def _tall_cup(marker_id: int) -> ObjectDef:
+    """A 14 cm paper cup (12 g), ~7 cm across, wrapped low by the right hand and high by the left."""
+    grasps = {
+        "side_right": side_grasp(Side.RIGHT, CUP_RADIUS_M, RIGHT_GRASP_HEIGHT_M, roll_deg=0.0),
+        "side_left": side_grasp(Side.LEFT, CUP_RADIUS_M, LEFT_GRASP_HEIGHT_M, roll_deg=60.0),
+    }
+    return ObjectDef("cup", "tall paper cup", cup_geoms(TALL_CUP_HEIGHT_M), 0.012, 0.7, (cup_marker(marker_id),),
+                     grasps=grasps, round_about_z=True)
 
 
 def definition() -> TaskDefinition:
@@ -53,57 +69,52 @@ def definition() -> TaskDefinition:
     )
     poses = {"cup": on_table(0.40, -0.16), "tray": on_table(0.43, 0.17)}
     return TaskDefinition(
-        "hand_over", "Hand Over", steps, (paper_cup(2), _tray()), table(), T_ROBOT_TABLE, poses
+        "hand_over", "Hand Over", steps, (_tall_cup(2), _tray()), table(), T_ROBOT_TABLE, poses
     )
 
 
 def demo_script(task: TaskDefinition, layout: Layout, *, speed: float = 1.0) -> DemoScript:
-    """Right picks the cup from the side and lifts it; left takes it from above and puts it on the tray.
+    """Right picks the cup low from its side and lifts it; left takes it high from its side, puts it on the tray.
 
-    The left grips the rim turned toward the right hand and lets go with loosely curled fingers: seen from
-    above by its back, a flat left hand pointing away from the camera reads as a right palm.
+    Both hands let go by opening and sliding back along their fingers (``retreat(along_fingers=True)``): the
+    Revo2 thumb of a side wrap reaches around behind the cup, and a hand backing off along its palm normal
+    pulled the cup with it (out of the left hand that had just taken it; off the tray).
     """
     cup = task.object("cup")
-    g_top = yawed(cup.grasp("top"), LEFT_TOP_YAW_DEG)
+    g_right, g_left = cup.grasp("side_right"), cup.grasp("side_left")
     ch = Choreography(task.name, speed)
     for side in (Side.LEFT, Side.RIGHT):
         ch.start(side, rest_pose(side))
     ch.wait(Side.RIGHT, 0.8)
     T_cup = layout["cup"]
-    T_meet = SE3.from_translation((0.36, -0.02, TABLE_TOP_Z + 0.14)) @ SE3.from_rotation_translation(
-        T_cup.rotation, (0.0, 0.0, 0.0)
-    )
+    T_meet = SE3.from_rotation_translation(T_cup.rotation, (0.36, -0.02, TABLE_TOP_Z + 0.14))
 
     ch.begin("pick cup")
-    reach_and_grasp(ch, Side.RIGHT, "cup", T_cup @ cup.grasp("side_right"), POWER)
-    ch.move(Side.RIGHT, lifted(T_cup @ cup.grasp("side_right"), 0.06), 0.8)
+    reach_and_grasp(ch, Side.RIGHT, "cup", T_cup @ g_right, POWER, approach_m=PICK_APPROACH_M)
+    ch.move(Side.RIGHT, lifted(T_cup @ g_right, 0.06), 0.8)
     ch.end("pick cup")
 
     ch.begin("close to left hand")
-    ch.move(Side.RIGHT, T_meet @ cup.grasp("side_right"), CARRY_S)
-    ch.move(
-        Side.LEFT, lifted(T_meet @ g_top, APPROACH_LIFT_M), CARRY_S, (30.0, 10.0, 10.0, *[15.0, 17.3] * 4)
-    )
+    ch.move(Side.RIGHT, T_meet @ g_right, CARRY_S)
+    ch.move(Side.LEFT, back_off(T_meet @ g_left), CARRY_S, PREGRASP)
     ch.end("close to left hand")
 
     ch.begin("hand over")
-    ch.move(Side.LEFT, T_meet @ g_top, 0.8)
+    ch.move(Side.LEFT, T_meet @ g_left, 0.8)
     ch.sync()
-    ch.grasp(Side.LEFT, "cup", PINCH)
+    ch.wait(Side.LEFT, 0.2)
+    ch.grasp(Side.LEFT, "cup", POWER)
     hand_off(ch, Side.RIGHT, "cup")
-    retreat(ch, Side.RIGHT, None, rest_pose(Side.RIGHT))
+    retreat(ch, Side.RIGHT, None, rest_pose(Side.RIGHT), along_fingers=True)
     ch.end("hand over")
 
     T_on_tray = layout["tray"] @ SE3.from_translation((0.02, 0.0, 0.004))
     ch.begin("move to tray")
-    # Over the tray the hand turns half back (the cup turns with it about its axis): turned fully, the placement
-    # lay 9-13 cm out of the G1 left arm's reach; turned back fully, its back faced the camera again.
-    g_tray = yawed(cup.grasp("top"), TRAY_YAW_DEG)
-    ch.move(Side.LEFT, lifted(T_on_tray @ g_tray, 0.05), CARRY_S)
+    ch.move(Side.LEFT, lifted(T_on_tray @ g_left, 0.05), CARRY_S)
     ch.end("move to tray")
 
     ch.begin("place cup")
-    ch.move(Side.LEFT, T_on_tray @ g_tray, 0.9)
-    relaxed_retreat(ch, Side.LEFT, "cup", rest_pose(Side.LEFT))
+    ch.move(Side.LEFT, T_on_tray @ g_left, 0.9)
+    retreat(ch, Side.LEFT, "cup", rest_pose(Side.LEFT), along_fingers=True)
     ch.end("place cup")
     return ch.build()

@@ -1,6 +1,8 @@
-"""Scripted motions shared by the backend tests: joint-space reaches and the Hand Over cup grasp."""
+"""Scripted motions shared by the backend tests: joint-space reaches and a side grasp of the 8 cm paper cup."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 
@@ -9,7 +11,8 @@ from praxis_cli.geometry import SE3, SO3, Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.runtime.interface import Backend, Command
 from praxis_cli.runtime.tactile import FINGER_MOTOR
-from praxis_cli.tasks import Layout
+from praxis_cli.tasks import Layout, TaskDefinition, get_task
+from praxis_cli.tasks.common import paper_cup
 from praxis_cli.tasks.fixtures import TABLE_TOP_Z
 
 OPEN_THUMB_OPPOSED = np.array([0, 1000, 0, 0, 0, 0])
@@ -21,6 +24,14 @@ CLOSED = np.array([1000, 1000, 1000, 1000, 1000, 1000])
 # frame, 4 cm above the table.
 GRASP_ROLL_RAD = np.deg2rad(75.0)
 GRASP_DEPTH_M, GRASP_PALM_M, GRASP_HEIGHT_M = 0.08, 0.045, 0.04
+
+
+def short_cup_task() -> TaskDefinition:
+    """Hand Over's scene with the 8 cm paper cup (Pour Water's) in place of its tall one: the cup the scripted
+    grasp below was found for, where the right arm reaches it at the stand height."""
+    task = get_task("hand_over")
+    objects = tuple(paper_cup(2) if o.name == "cup" else o for o in task.objects)
+    return dataclasses.replace(task, objects=objects)
 
 
 def hold(backend: Backend, seconds: float, command: Command | None = None) -> None:

@@ -14,9 +14,9 @@ from praxis_cli.runtime.interface import BaseCommand, Command
 from praxis_cli.tasks import get_task
 from praxis_cli.tasks.camera import project
 from praxis_cli.tasks.fixtures import TABLE_TOP_Z
-from tests.backends.scenarios import close_on_cup, cup_grasp_waypoints, hold, move_arm
+from tests.backends.scenarios import close_on_cup, cup_grasp_waypoints, hold, move_arm, short_cup_task
 
-TASK = get_task("hand_over")
+TASK = short_cup_task()
 SMALL = scaled_intrinsics(160, 120)
 
 

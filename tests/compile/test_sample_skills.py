@@ -13,9 +13,12 @@ ROOT = Path(__file__).resolve().parents[2]
 SKILLS = sorted((ROOT / "skills").glob("*.skill.json"))
 ARM_SIDES = {"L": ("left",), "R": ("right",), "both": ("left", "right")}
 # Arms the default compile cannot see in a sample demo (docs/COMPILE.md, "Sample skills"): MediaPipe finds
-# the hand in too few frames (below CompileOptions.min_detection_rate), so the arm is left out. None since the
-# lens blur and the turned grasps of session 2 (three arms were missing before).
-KNOWN_MISSING_ARMS: dict[tuple[str, str], str] = {}
+# the hand in too few frames (below CompileOptions.min_detection_rate), so the arm is left out. None from the
+# lens blur and the turned grasps of session 2 (three arms were missing before) to session 7's tall Hand Over cup.
+KNOWN_MISSING_ARMS: dict[tuple[str, str], str] = {
+    ("hand_over", "right"): "the upright palm wrapping the tall cup is seen edge-on: found in 17% of the frames, "
+                            "none during the pick (rolled 20-30 deg: 8-15%)",
+}
 REGENERATED = "pour_water"  # the fastest sample to compile
 
 

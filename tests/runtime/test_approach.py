@@ -90,7 +90,7 @@ def _approach_deviation(straight: bool) -> tuple[float, int]:
 def test_the_hand_enters_the_grasp_on_the_palm_normal_only_with_the_straight_approach(straight):
     deviation, samples = _approach_deviation(straight)
     if straight:
-        assert samples >= 10 and deviation < 0.002, (deviation, samples)  # 1.1 mm over the 10 cm approach
+        assert samples >= 10 and deviation < 0.003, (deviation, samples)  # 2.7 mm onto the tall cup (8 cm: 1.1 mm)
     else:
         assert deviation > 0.005, deviation  # the joint-space arc from the demonstrated pre-grasp
 

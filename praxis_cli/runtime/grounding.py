@@ -241,8 +241,8 @@ class KeyframeTargets:
         if stale([estimate.age(name, self.loop.t_s)], limit):
             estimate = self.loop.fresh_estimate(limit)
         if stale([estimate.age(name, self.loop.t_s)], limit):
-            T = (self._held_pose(side, name, attempt) or self._put_down_pose(name, attempt)
-                 or self._occluded_pose(side, name, i, attempt, schedule))
+            T = (self._held_pose(side, name, attempt) or self._held_pose(side.other, name, attempt)
+                 or self._put_down_pose(name, attempt) or self._occluded_pose(side, name, i, attempt, schedule))
         else:
             T = self.unspun(name, estimate.poses[name], schedule.keyframes[side][anchor_index])
         if T is not None and store and anchor_index == i:
@@ -254,7 +254,9 @@ class KeyframeTargets:
 
         A bottle turned in the hand faces its marker away from the head camera for longer than the stale limit
         (Pour Water with camera perception stopped so at "place bottle"); the hand that carries the object
-        knows where it is, to within the slip since the hold was last measured. None when it holds nothing.
+        knows where it is, to within the slip since the hold was last measured. Asked for the other hand too:
+        at a hand-over the two hands hide the cup's marker (Hand Over with camera perception stopped so as the
+        left closed on it). None when it holds nothing.
         """
         held = attempt.hold(side)
         if held is None or held[0] != name:

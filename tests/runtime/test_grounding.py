@@ -4,6 +4,7 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import IKResult
+from praxis_cli.perception.objects.base import ObjectEstimate
 from praxis_cli.runtime.attempt import AttemptState
 from praxis_cli.runtime.branches import BranchResult
 from praxis_cli.runtime.clearance import ObjectBounds
@@ -18,7 +19,9 @@ from praxis_cli.runtime.grounding import (
     _Option,
     _release_relative,
 )
+from praxis_cli.runtime.schedule import build_schedule
 from praxis_cli.schema import Keyframe, Pose
+from tests.runtime.fakes import task_skill
 
 
 def _targets() -> KeyframeTargets:
@@ -185,3 +188,37 @@ def _kf_at(T_robot_ee: SE3) -> Keyframe:
                     T_robot_ee=Pose.from_se3(T_robot_ee), reference_object="cup",
                     T_object_ee=Pose.from_se3(SE3.identity()), object_poses={}, hand_angles_deg=[0.0] * 11,
                     motor_commands=[0] * 6, ik=None, verification=None)
+
+
+class _EstimateState:
+    def __init__(self, estimate: ObjectEstimate) -> None:
+        self.estimate, self.arm = estimate, {Side.LEFT: np.zeros(7), Side.RIGHT: np.ones(7)}
+
+
+class _SeeingLoop(_Loop):
+    def __init__(self, estimate: ObjectEstimate) -> None:
+        super().__init__()
+        self.t_s, self.state = 10.0, _EstimateState(estimate)
+
+    def fresh_estimate(self, timeout_s: float = 1.0) -> ObjectEstimate:
+        return self.state.estimate
+
+
+class _ArmFK:
+    def forward(self, q: np.ndarray, side: str) -> SE3:
+        return SE3.from_translation((0.3, -0.1 if side == "right" else 0.1, float(q[0])))
+
+
+def test_an_object_hidden_between_the_hands_is_where_the_other_hands_hold_puts_it():
+    """At a hand-over the two hands hide the cup's marker: the receiving hand's keyframe is re-grounded on where
+    the giving hand's measured hold puts the cup, rather than stopping on stale perception."""
+    stale = ObjectEstimate(10.0, {"cup": SE3.from_translation((0.5, 0.0, 0.0))}, {"cup": 5.0})
+    loop = _SeeingLoop(stale)
+    t = KeyframeTargets(loop, RunConfig(), _ArmFK(), {})  # type: ignore[arg-type]
+    T_ee_cup = SE3.from_translation((0.085, 0.0, 0.0))
+    schedule = build_schedule(task_skill("hand_over"))
+    attempt = AttemptState(in_hand={Side.RIGHT: ("cup", T_ee_cup)})
+    T = t._object_pose(Side.LEFT, "cup", 6, 6, attempt, False, schedule)
+    assert T is not None and np.allclose(T.translation, (0.385, -0.1, 1.0))
+    assert loop.log.events == ["cup not seen: where right's hold puts it"]
+    assert t._object_pose(Side.LEFT, "cup", 6, 6, AttemptState(), False, schedule) is None

@@ -66,11 +66,8 @@ def test_camera_perception_completes_pour_water_through_hidden_markers():
     [
         ("pour_water", None),
         ("pour_water", 7),
-        pytest.param("hand_over", None, marks=pytest.mark.xfail(
-            reason="the left's top pinch loses the cup on the way to the tray (docs/RUNTIME.md, Known gaps)")),
-        pytest.param("hand_over", 7, marks=pytest.mark.xfail(
-            reason="re-grounded on the cup after the approach, the right's closing keyframe lies 88 mm out of "
-                   "reach (not traced; docs/RUNTIME.md, Known gaps)")),
+        ("hand_over", None),
+        ("hand_over", 7),
     ],
 )
 def test_task_completes_every_step_in_simulation(task_name, seed):

@@ -10,6 +10,7 @@ skill's first knot, as the paper does.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -39,6 +40,22 @@ class AttemptOutcome:
     abort: bool = False
 
 
+class Release(NamedTuple):
+    """Where a hand opened to let go of an object.
+
+    Attributes:
+        object: The object let go of.
+        T_robot_ee: The measured EE pose once the hand had opened.
+        T_robot_ee_demo: The demonstrated EE pose of that knot's keyframe.
+        step: That keyframe's step.
+    """
+
+    object: str
+    T_robot_ee: SE3
+    T_robot_ee_demo: SE3
+    step: str
+
+
 @dataclass
 class AttemptState:
     """Targets and holds of the pass under way.
@@ -51,9 +68,9 @@ class AttemptState:
             keeps the object where the grasp holds it (the hand lets go in place, as demonstrated).
         put_down: Object -> where the hand that let go of it last held it (robot frame), for when its marker
             stays hidden afterwards.
-        released: Side -> (object, measured ``T_robot_ee`` once the hand had opened, that knot's demonstrated
-            ``T_robot_ee``) of a hand that let go of the object and has not closed since: its keyframes near
-            the object follow the demonstrated motion from there (``grounding._release_relative``).
+        released: Side -> where a hand that let go of an object opened (``Release``), until it closes again: its
+            keyframes of that step near the object follow the demonstrated motion from there
+            (``grounding._release_relative``).
         knot_ee: Side -> EE target of the knot being planned (for objects the other hand carries).
         spins: (side, round object) -> the turn about the object's axis [rad] that side's keyframes on it are
             re-grounded with (``grounding.KeyframeTargets._spins``).
@@ -64,7 +81,7 @@ class AttemptState:
     in_hand: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
     releasing: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
     put_down: dict[str, SE3] = field(default_factory=dict)
-    released: dict[Side, tuple[str, SE3, SE3]] = field(default_factory=dict)
+    released: dict[Side, Release] = field(default_factory=dict)
     knot_ee: dict[Side, SE3] = field(default_factory=dict)
     spins: dict[tuple[Side, str], float] = field(default_factory=dict)
 

@@ -17,7 +17,7 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side, interpolate
 from praxis_cli.kinematics import ArmKinematics, IKResult
-from praxis_cli.runtime.attempt import AttemptState
+from praxis_cli.runtime.attempt import AttemptState, Release
 from praxis_cli.runtime.branches import BranchResult, ClearArmIK
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
@@ -51,6 +51,8 @@ class _Option(NamedTuple):
 
 
 class _Chosen(NamedTuple):
+    """The option a keyframe's target was taken from and its IK result."""
+
     option: _Option
     result: BranchResult
 
@@ -160,7 +162,8 @@ class KeyframeTargets:
         T_centric = _through_held_object(kf, anchor, T_object, held, T_wrist)
         candidates = [(T_centric, "")]
         released = attempt.released.get(side)
-        if held is None and released is not None and released[0] == anchor.object and not _away_from(anchor, True):
+        if (held is None and released is not None and released.object == anchor.object and released.step == kf.step
+                and not _away_from(anchor, True)):
             candidates.insert(0, (_release_relative(kf, released), ""))
         if held is not None and T_centric is not T_wrist:
             held_bounds = self.obstacles.get(held[0])
@@ -314,7 +317,7 @@ def _implied_anchor(T_carried: SE3, keyframes: list[Keyframe], name: str, anchor
     return T_carried @ demo_i.to_se3().inverse() @ demo_anchor.to_se3()
 
 
-def _release_relative(kf: Keyframe, released: tuple[str, SE3, SE3]) -> SE3:
+def _release_relative(kf: Keyframe, released: Release) -> SE3:
     """Keyframe ``kf``'s EE target as the demonstrated motion from where the hand let go of the object.
 
     The Revo2 held the object elsewhere in the hand than the person did (deeper along the fingers, turned), so
@@ -323,8 +326,7 @@ def _release_relative(kf: Keyframe, released: tuple[str, SE3, SE3]) -> SE3:
     hand that had just taken it. The motion from the demonstrated pose where the hand had opened,
     ``W_open^-1 W_kf`` (EE frame), applied to the measured pose there, backs off as the person did.
     """
-    _, T_open, T_open_demo = released
-    return T_open @ T_open_demo.inverse() @ kf.T_robot_ee.to_se3()
+    return released.T_robot_ee @ released.T_robot_ee_demo.inverse() @ kf.T_robot_ee.to_se3()
 
 
 def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tuple[str, SE3] | None,

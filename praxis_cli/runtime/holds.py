@@ -14,7 +14,7 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
-from praxis_cli.runtime.attempt import AttemptState
+from praxis_cli.runtime.attempt import AttemptState, Release
 from praxis_cli.runtime.clearance import ObjectBounds, palm_distance
 from praxis_cli.runtime.grounding import KeyframeTargets
 from praxis_cli.runtime.loop import ControlLoop, arm_q
@@ -69,7 +69,7 @@ class HoldTracker:
             attempt.put_down[name] = T_ee @ T_ee_object
             kf = grasping_keyframe(schedule, side, k)
             if kf is not None:
-                attempt.released[side] = (name, T_ee, kf.T_robot_ee.to_se3())
+                attempt.released[side] = Release(name, T_ee, kf.T_robot_ee.to_se3(), kf.step)
         attempt.releasing = {}
         for side in schedule.sides:
             if not schedule.hand_closed_after(side, k) and side in attempt.in_hand:

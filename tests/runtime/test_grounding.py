@@ -5,7 +5,7 @@ import numpy as np
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import IKResult
 from praxis_cli.perception.objects.base import ObjectEstimate
-from praxis_cli.runtime.attempt import AttemptState
+from praxis_cli.runtime.attempt import AttemptState, Release
 from praxis_cli.runtime.branches import BranchResult
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
@@ -173,8 +173,8 @@ def test_after_letting_go_the_hand_moves_as_demonstrated_from_where_it_opened():
     for _ in range(20):
         W_open, W_kf, T_open = _random_pose(rng), _random_pose(rng), _random_pose(rng)
         kf_open = _kf_at(W_open)
-        assert _release_relative(kf_open, ("cup", T_open, W_open)).distance_to(T_open)[0] < 1e-12
-        target = _release_relative(_kf_at(W_kf), ("cup", T_open, W_open))
+        assert _release_relative(kf_open, Release("cup", T_open, W_open, "hand over")).distance_to(T_open)[0] < 1e-12
+        target = _release_relative(_kf_at(W_kf), Release("cup", T_open, W_open, "hand over"))
         moved_demo, turned_demo = W_kf.distance_to(W_open)
         moved, turned = target.distance_to(T_open)
         assert abs(moved - moved_demo) < 1e-9 and abs(turned - turned_demo) < 1e-9

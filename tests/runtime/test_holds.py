@@ -73,9 +73,9 @@ def test_a_hand_that_let_go_remembers_where_it_opened_until_it_closes_again():
     tracker.drop(schedule, opening, attempt)
     assert Side.RIGHT in attempt.releasing and not attempt.released
     tracker.drop(schedule, opening + 1, attempt)
-    name, T_open, T_open_demo = attempt.released[Side.RIGHT]
+    name, T_open, T_open_demo, step = attempt.released[Side.RIGHT]
     kf = grasping_keyframe(schedule, Side.RIGHT, opening + 1)
-    assert name == "bottle" and T_open.distance_to(SE3.identity())[0] == 0.0
+    assert name == "bottle" and step == kf.step and T_open.distance_to(SE3.identity())[0] == 0.0
     assert T_open_demo.distance_to(kf.T_robot_ee.to_se3())[0] == 0.0
     assert np.allclose(attempt.put_down["bottle"].translation, (0.0, 0.0, 0.1))
     closing = next(k for k in range(len(schedule.knots)) if schedule.hand_closed_after(Side.RIGHT, k))

@@ -171,3 +171,22 @@ def test_back_or_palm_of_the_hand_faces_the_camera_most_of_the_time(name: str) -
             normal = T.rotation.as_matrix()[:, 2]
             faced.append(abs(normal @ to_camera) / np.linalg.norm(to_camera) > np.cos(np.deg2rad(75.0)))
         assert np.mean(faced) >= 0.5
+
+
+def test_a_retreat_backs_the_open_hand_off_along_its_palm_normal_or_its_fingers() -> None:
+    from praxis_cli.geometry import SE3
+    from praxis_cli.tasks.choreography import Choreography, retreat
+    from praxis_cli.tasks.presets import OPEN
+
+    rng = np.random.default_rng(5)
+    for along_fingers in (False, True):
+        T = SE3.exp(np.concatenate([rng.uniform(-0.3, 0.3, 3), rng.uniform(-1.5, 1.5, 3)]))
+        ch = Choreography("hand_over", 1.0)
+        ch.start(Side.RIGHT, T)
+        retreat(ch, Side.RIGHT, None, SE3.identity(), along_fingers=along_fingers)
+        opened, backed = ch.hands[Side.RIGHT].waypoints[1:3]
+        assert opened.T_robot_wrist.distance_to(T)[0] == 0.0 and opened.finger_angles_deg == OPEN
+        axes = T.rotation.as_matrix()
+        axis, distance, lift = (axes[:, 0], 0.08, 0.02) if along_fingers else (axes[:, 2], 0.10, 0.06)
+        expected = T.translation - distance * axis + (0.0, 0.0, lift)
+        assert np.allclose(backed.T_robot_wrist.translation, expected) and backed.T_robot_wrist.distance_to(T)[1] == 0

@@ -12,6 +12,8 @@ wraps lie one above the other (docs/RUNTIME.md, "Hand Over").
 
 from __future__ import annotations
 
+import numpy as np
+
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.tasks.base import Layout, ObjectDef, StepDef, TaskDefinition
 from praxis_cli.tasks.choreography import (
@@ -35,7 +37,13 @@ TALL_CUP_HEIGHT_M = 0.14
 RIGHT_GRASP_HEIGHT_M = 0.045
 """The right hand's wrap, palm upright: its fingers cover the cup from its floor to about 8.5 cm."""
 LEFT_GRASP_HEIGHT_M = 0.10
-"""The left hand's wrap, rolled 60 deg over the rim (the robot runs it upright: ``grasp_mapping.unrolled``)."""
+"""The left hand's wrap, rolled 60 deg over the rim (the robot runs it upright: ``grasp_mapping.unrolled``) ..."""
+LEFT_TURN_DEG = -40.0
+"""... turned about the cup's axis, fingers toward the right hand: seen from behind with its fingers pointing away,
+the left hand's back was labelled a right hand in 9 of 41 frames (320x240, 5 fps; 4 of 36 turned so)."""
+TRAY_TURN_DEG = 20.0
+"""The left hand turns back this far [deg] about the cup on the way to the tray (turned fully, the placement lay
+3-6 cm out of the G1 left arm's reach)."""
 PICK_APPROACH_M = (0.14, 0.06)
 """The right's pre-grasp, back along the palm normal and up [m]: 10 cm back, the Revo2 thumb turning into
 opposition (9.6 cm out of the palm) reached the upright palm's tall cup and knocked it over."""
@@ -48,11 +56,16 @@ def _tray() -> ObjectDef:
     return ObjectDef("tray", "plastic tray", geoms, 0.15, 0.6, (m,))
 
 
+def turned(T_object_wrist: SE3, deg: float) -> SE3:
+    """A grasp turned ``deg`` [deg] about the object's vertical axis (positive: fingers toward +y)."""
+    return SE3.from_rpy_xyz((0.0, 0.0, np.deg2rad(deg)), (0.0, 0.0, 0.0)) @ T_object_wrist
+
+
 def _tall_cup(marker_id: int) -> ObjectDef:
     """A 14 cm paper cup (12 g), ~7 cm across, wrapped low by the right hand and high by the left."""
     grasps = {
         "side_right": side_grasp(Side.RIGHT, CUP_RADIUS_M, RIGHT_GRASP_HEIGHT_M, roll_deg=0.0),
-        "side_left": side_grasp(Side.LEFT, CUP_RADIUS_M, LEFT_GRASP_HEIGHT_M, roll_deg=60.0),
+        "side_left": turned(side_grasp(Side.LEFT, CUP_RADIUS_M, LEFT_GRASP_HEIGHT_M, roll_deg=60.0), LEFT_TURN_DEG),
     }
     return ObjectDef("cup", "tall paper cup", cup_geoms(TALL_CUP_HEIGHT_M), 0.012, 0.7, (cup_marker(marker_id),),
                      grasps=grasps, round_about_z=True)
@@ -96,7 +109,7 @@ def demo_script(task: TaskDefinition, layout: Layout, *, speed: float = 1.0) -> 
 
     ch.begin("close to left hand")
     ch.move(Side.RIGHT, T_meet @ g_right, CARRY_S)
-    ch.move(Side.LEFT, back_off(T_meet @ g_left), CARRY_S, PREGRASP)
+    ch.move(Side.LEFT, back_off(T_meet @ g_left, lift_m=0.0), CARRY_S, PREGRASP)
     ch.end("close to left hand")
 
     ch.begin("hand over")
@@ -109,12 +122,13 @@ def demo_script(task: TaskDefinition, layout: Layout, *, speed: float = 1.0) -> 
     ch.end("hand over")
 
     T_on_tray = layout["tray"] @ SE3.from_translation((0.02, 0.0, 0.004))
+    g_tray = turned(g_left, TRAY_TURN_DEG)
     ch.begin("move to tray")
-    ch.move(Side.LEFT, lifted(T_on_tray @ g_left, 0.05), CARRY_S)
+    ch.move(Side.LEFT, lifted(T_on_tray @ g_tray, 0.05), CARRY_S)
     ch.end("move to tray")
 
     ch.begin("place cup")
-    ch.move(Side.LEFT, T_on_tray @ g_left, 0.9)
+    ch.move(Side.LEFT, T_on_tray @ g_tray, 0.9)
     retreat(ch, Side.LEFT, "cup", rest_pose(Side.LEFT), along_fingers=True)
     ch.end("place cup")
     return ch.build()

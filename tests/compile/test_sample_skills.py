@@ -16,7 +16,7 @@ ARM_SIDES = {"L": ("left",), "R": ("right",), "both": ("left", "right")}
 # the hand in too few frames (below CompileOptions.min_detection_rate), so the arm is left out. None from the
 # lens blur and the turned grasps of session 2 (three arms were missing before) to session 7's tall Hand Over cup.
 KNOWN_MISSING_ARMS: dict[tuple[str, str], str] = {
-    ("hand_over", "right"): "the upright palm wrapping the tall cup is seen edge-on: found in 17% of the frames, "
+    ("hand_over", "right"): "the upright palm wrapping the tall cup is seen edge-on: found in 11% of the frames, "
                             "none during the pick (rolled 20-30 deg: 8-15%)",
 }
 REGENERATED = "pour_water"  # the fastest sample to compile

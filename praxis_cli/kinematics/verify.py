@@ -173,6 +173,7 @@ def solve_ik_collision_free(
     options: IKOptions = IKOptions(),  # noqa: B008 - frozen, never mutated
     attempts: int = 32,
     candidates: int = 3,
+    first: IKResult | None = None,
 ) -> tuple[IKResult, bool]:
     """IK for ``side`` whose solution does not collide with the rest of the robot at ``base_q_full``.
 
@@ -180,7 +181,8 @@ def solve_ik_collision_free(
     into the torso). The warm-started solution is kept when it is free; otherwise seeded restarts look for
     up to ``candidates`` collision-free solutions and the one closest to ``q_init`` wins (continuity).
     When every colliding pair involves a link that the EE pose fixes (the wrist yaw link and the hand),
-    no other branch can help and the search is skipped.
+    no other branch can help and the search is skipped. ``first``: the warm-started result, where the caller
+    has already solved it (``kin.solve_ik(target, side, q_init, options)``), so it is not solved again.
 
     Returns:
         The chosen result and whether it is collision-free (False: the warm solution, still colliding).
@@ -191,7 +193,7 @@ def solve_ik_collision_free(
         set_arm(q_full, kin, side, q)
         return not checker.in_collision(q_full)
 
-    first = kin.solve_ik(target, side, q_init, options)
+    first = first or kin.solve_ik(target, side, q_init, options)
     if not first.success or free(first.q):
         return first, first.success
     if all(_fixed_by_ee(side, a) or _fixed_by_ee(side, b) for a, b in checker.check(q_full).colliding_pairs):

@@ -69,7 +69,7 @@ class ClearArmIK:
         if not self.collides(side, first.q):
             return BranchResult(first, False, True)
         result, free = solve_ik_collision_free(self.kin, self.checker, target, str(side), q0, zero_configuration(),
-                                               self.options, attempts=BRANCH_ATTEMPTS, candidates=1)
+                                               self.options, attempts=BRANCH_ATTEMPTS, candidates=1, first=first)
         return BranchResult(result, True, True) if free else BranchResult(first, False, False)
 
     def collides(self, side: Side, q: np.ndarray) -> bool:

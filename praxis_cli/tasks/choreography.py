@@ -149,15 +149,18 @@ def hand_off(ch: Choreography, side: Side, obj: str) -> None:
 
 def back_off(T_robot_wrist: SE3, distance_m: float = 0.10, lift_m: float = 0.06) -> SE3:
     """The pre-grasp pose: ``distance_m`` [m] back along the palm normal and ``lift_m`` [m] up."""
-    normal = T_robot_wrist.rotation.as_matrix()[:, 2]
-    offset = -distance_m * normal + (0.0, 0.0, lift_m)
-    return SE3.from_rotation_translation(T_robot_wrist.rotation, T_robot_wrist.translation + offset)
+    return _moved_back(T_robot_wrist, 2, distance_m, lift_m)
 
 
 def slid_back(T_robot_wrist: SE3, distance_m: float = 0.08, lift_m: float = 0.02) -> SE3:
     """The pose ``distance_m`` [m] back along the fingers (toward the wrist) and ``lift_m`` [m] up."""
-    fingers = T_robot_wrist.rotation.as_matrix()[:, 0]
-    offset = -distance_m * fingers + (0.0, 0.0, lift_m)
+    return _moved_back(T_robot_wrist, 0, distance_m, lift_m)
+
+
+def _moved_back(T_robot_wrist: SE3, axis: int, distance_m: float, lift_m: float) -> SE3:
+    """The same rotation, ``distance_m`` [m] against the wrist frame's ``axis`` column and ``lift_m`` [m] up."""
+    direction = T_robot_wrist.rotation.as_matrix()[:, axis]
+    offset = -distance_m * direction + (0.0, 0.0, lift_m)
     return SE3.from_rotation_translation(T_robot_wrist.rotation, T_robot_wrist.translation + offset)
 
 

@@ -89,10 +89,10 @@ def validate(skills: SkillPaths, json_output: JsonFlag = False) -> None:
 
     Exit 0 if every skill is valid, 3 if a file is unreadable or schema-invalid, 4 if verification failed.
     """
-    from praxis_cli.kinematics.collision import SelfCollisionChecker
     from praxis_cli.kinematics.ik import ArmKinematics
+    from praxis_cli.verification import skill_checker
 
-    kin, checker = ArmKinematics(), SelfCollisionChecker()
+    kin, checker = ArmKinematics(), skill_checker()
     results = [_check_one(path, kin, checker) for path in skills]
     if json_output:
         print_json({"skills": results, "exit_code": int(_overall(results))})

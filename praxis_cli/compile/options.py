@@ -8,6 +8,7 @@ from pathlib import Path
 from praxis_cli.compile.events import EventOptions
 from praxis_cli.compile.keyframes import KeyframeOptions
 from praxis_cli.compile.repair import RepairOptions
+from praxis_cli.kinematics.stance import MAX_PELVIS_DROP_M
 from praxis_cli.robots.revo2 import Revo2LimitSet
 
 
@@ -32,6 +33,9 @@ class CompileOptions:
         max_motor_step: Largest motor-command change between consecutive keyframes the compile produces
             (below verification's 400, so a repaired neighbour keeps within it).
         hand_limits: Revo2 joint-limit set for retargeting and motor commands.
+        max_pelvis_drop_m: Largest stance drop the verification may choose (``Robot.pelvis_drop_m``): the
+            smallest pelvis drop at which the most object-anchored keyframes are reachable, as posture
+            calibration lowers the robot at run time; 0 verifies at the standing height [m].
         keyframes, events, repair: Stage settings.
     """
 
@@ -49,6 +53,7 @@ class CompileOptions:
     jump_m: float = 0.25
     max_motor_step: int = 350
     hand_limits: Revo2LimitSet = Revo2LimitSet.DESCRIPTION
+    max_pelvis_drop_m: float = MAX_PELVIS_DROP_M
     keyframes: KeyframeOptions = field(default_factory=KeyframeOptions)
     events: EventOptions = field(default_factory=EventOptions)
     repair: RepairOptions = field(default_factory=RepairOptions)
@@ -70,6 +75,7 @@ class CompileOptions:
             "max_depth_missing": self.max_depth_missing,
             "max_motor_step": self.max_motor_step,
             "hand_limits": self.hand_limits.value,
+            "max_pelvis_drop_m": self.max_pelvis_drop_m,
         }
         if self.object_track_topic is not None:
             flat["object_track_topic"] = self.object_track_topic

@@ -99,6 +99,17 @@ def compile_perception(task: Any, perception: Perception, options: CompileOption
     return skill, data
 
 
+def at_chosen_stance(draft: SkillV1, options: CompileOptions) -> SkillV1:
+    """``draft`` with the stance it is to be verified at (``Robot.pelvis_drop_m``, verification/stance.py)."""
+    if options.max_pelvis_drop_m <= 0.0:
+        return draft
+    from praxis_cli.kinematics import ArmKinematics, IKOptions
+    from praxis_cli.verification.stance import choose_drop
+
+    drop = choose_drop(draft, ArmKinematics(), IKOptions(), options.max_pelvis_drop_m).drop_m
+    return draft.model_copy(update={"robot": draft.robot.model_copy(update={"pelvis_drop_m": round(drop, 6)})})
+
+
 def check_strict(verified: VerifiedSkill, options: CompileOptions) -> None:
     """With ``options.strict``, any dropped keyframe is an error.
 
@@ -147,7 +158,7 @@ def compile_demo(recording_path: str | Path, options: CompileOptions, estimator:
     draft, data = compile_perception(task, perception, options, provenance)
     timings["geometry_s"] = time.perf_counter() - t1
     t2 = time.perf_counter()
-    verified = verify_and_repair(draft, options.repair)
+    verified = verify_and_repair(at_chosen_stance(draft, options), options.repair)
     timings["verification_s"] = time.perf_counter() - t2
     check_strict(verified, options)
     report = report_mod.build_report(verified, perception, data, timings)
@@ -164,4 +175,12 @@ def write_outputs(result: CompileResult, skill_path: Path, report_dir: Path | No
     save_skill(result.skill, skill_path)
 
 
-__all__ = ["CompileResult", "VerifiedSkill", "check_strict", "compile_demo", "compile_perception", "write_outputs"]
+__all__ = [
+    "CompileResult",
+    "VerifiedSkill",
+    "at_chosen_stance",
+    "check_strict",
+    "compile_demo",
+    "compile_perception",
+    "write_outputs",
+]

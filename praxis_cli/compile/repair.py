@@ -16,7 +16,7 @@ changed) until stable.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -29,7 +29,15 @@ from praxis_cli.kinematics.verify import set_arm, set_hand, solve_ik_collision_f
 from praxis_cli.robots.assembly import FULL_JOINT_NAMES, g1_revo2_model
 from praxis_cli.robots.frames import link_transform
 from praxis_cli.schema import IKSolution, Keyframe, Pose, SkillV1, Verification
-from praxis_cli.verification import CheckOptions, KeyframeResult, SkillReport, check_skill, rest_arm_posture
+from praxis_cli.verification import (
+    CheckOptions,
+    KeyframeResult,
+    SkillReport,
+    check_skill,
+    rest_arm_posture,
+    skill_checker,
+)
+from praxis_cli.verification.stance import at_stance, from_stance, raised_keyframe
 
 RepairFn = Callable[[Keyframe], Keyframe]
 _REPAIR_IK = IKOptions(max_restarts=2)
@@ -304,8 +312,10 @@ def verify_and_repair(skill: SkillV1, options: RepairOptions = RepairOptions(),
     skill is checked again and what fails then is repaired again, up to ``options.max_rounds``; anything
     still failing after the last round is dropped.
     """
-    kin, checker = kin or ArmKinematics(), checker or SelfCollisionChecker()
+    kin, checker = kin or ArmKinematics(), checker or skill_checker()
     check = check or CheckOptions()
+    drop = skill.robot.pelvis_drop_m
+    skill = at_stance(skill)
     dropped: list[Dropped] = []
     repaired = 0
     for _ in range(options.max_rounds):
@@ -325,5 +335,7 @@ def verify_and_repair(skill: SkillV1, options: RepairOptions = RepairOptions(),
     arms = {side: [_record(kf, r) for kf, r in zip(getattr(skill.arms, side),
                                                    [r for r in report.keyframes if r.side == side], strict=True)]
             for side in ("left", "right")}
-    final = skill.model_copy(update={"arms": skill.arms.model_copy(update=arms)})
+    final = from_stance(skill.model_copy(update={"arms": skill.arms.model_copy(update=arms)}), drop)
+    if drop:
+        dropped = [replace(d, keyframe=d.keyframe and raised_keyframe(d.keyframe, -drop)) for d in dropped]
     return VerifiedSkill(final, report, tuple(dropped), repaired)

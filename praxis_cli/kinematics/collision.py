@@ -18,7 +18,7 @@ import numpy as np
 import pinocchio as pin
 
 from praxis_cli.kinematics.pin_model import full_model, full_q_indices
-from praxis_cli.robots.assembly import FULL_JOINT_NAMES, g1_revo2_model
+from praxis_cli.robots.assembly import FULL_JOINT_NAMES, g1_revo2_model, hand_joint_names
 from praxis_cli.robots.collision_filter import CollisionFilter, load_collision_filter
 from praxis_cli.robots.model import Box, Capsule, Primitive, RobotModel, z_to_direction
 
@@ -86,6 +86,28 @@ def _checker_parts(
         if a != b and (min(a, b), max(a, b)) not in excluded:
             geom.addCollisionPair(pin.CollisionPair(i, j))
     return model, geom, owners
+
+
+def ee_fixed_links(side: str) -> frozenset[str]:
+    """Links whose pose the ``{side}_ee`` pose alone fixes: the wrist yaw link, the hand base and the fingers."""
+    fingers = {j.replace("_joint", "_link") for j in hand_joint_names(side)}
+    return frozenset({f"{side}_wrist_yaw_link", f"{side}_hand_base_link"} | fingers)
+
+
+def without_hand_contacts(collision_filter: CollisionFilter | None = None) -> CollisionFilter:
+    """``collision_filter`` (the committed one by default) that also skips every left-hand/right-hand pair.
+
+    For checking a demonstration: where both hands work at one object (a hand-over, a bimanual hold) the
+    demonstrated EE poses fix both hands, and the person's hands touch there; the larger Revo2 hands overlap
+    by up to 18 mm at the Hand Over sample's meeting point. No arm configuration changes that, and the
+    runtime maps those grasps onto the robot hand and checks its own targets.
+    """
+    base = collision_filter or load_collision_filter()
+    extra = {(min(a, b), max(a, b)) for a in ee_fixed_links("left") for b in ee_fixed_links("right")}
+    rows = dict(zip(base.pairs, base.reasons, strict=True))
+    rows.update({p: "hands" for p in extra if p not in rows})
+    pairs = tuple(sorted(rows))
+    return CollisionFilter(pairs, tuple(rows[p] for p in pairs), base.samples, base.seed)
 
 
 def _history_free(gdata: pin.GeometryData) -> None:

@@ -13,16 +13,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from praxis_cli.geometry import SE3
-from praxis_cli.kinematics.collision import SelfCollisionChecker
+from praxis_cli.kinematics.collision import SelfCollisionChecker, ee_fixed_links
 from praxis_cli.kinematics.hand import angles_within_limits, mimic_violations
 from praxis_cli.kinematics.ik import ArmKinematics, IKOptions, IKResult
 from praxis_cli.robots.assembly import FULL_JOINT_NAMES, hand_joint_names
 
 _INDEX = {n: i for i, n in enumerate(FULL_JOINT_NAMES)}
-_HAND_LINKS = {
-    side: frozenset({f"{side}_hand_base_link"} | {j.replace("_joint", "_link") for j in hand_joint_names(side)})
-    for side in ("left", "right")
-}
 _DEFAULT_OPTIONS = IKOptions()
 
 
@@ -160,7 +156,7 @@ def check_path(
 
 def _fixed_by_ee(side: str, link: str) -> bool:
     """Links whose pose the EE pose alone determines: the wrist yaw link and the hand's links."""
-    return link == f"{side}_wrist_yaw_link" or link in _HAND_LINKS[side]
+    return link in ee_fixed_links(side)
 
 
 def solve_ik_collision_free(

@@ -19,6 +19,7 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics, IKOptions
+from praxis_cli.kinematics.stance import DROP_STEP_M, MAX_PELVIS_DROP_M, lowest_reaching_drop, reached_count
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.grasp_mapping import mapped_target
 from praxis_cli.schema import Skill
@@ -57,25 +58,13 @@ def _anchored(skill: Skill, wrap_shift_m: float, wrap_clearance_m: float,
     return out
 
 
-def _reached(kin: ArmKinematics, keyframes: list[tuple[Side, SE3]], shift: np.ndarray, options: IKOptions) -> int:
-    """How many keyframes converge with their poses moved by ``shift`` (3,) [m], warm-started per arm."""
-    count, warm = 0, {s: None for s in Side}
-    for side, T in keyframes:
-        target = SE3.from_rotation_translation(T.rotation, T.translation + shift)
-        result = kin.solve_ik(target, str(side), warm[side], options)
-        if result.success:
-            warm[side] = np.array(result.q)
-            count += 1
-    return count
-
-
 def reach_drop(
     skill: Skill,
     kin: ArmKinematics,
     options: IKOptions,
     planar_shift_m: Sequence[float] | Callable[[float], Sequence[float]] = (0.0, 0.0),
-    max_drop_m: float = 0.19,
-    step_m: float = 0.02,
+    max_drop_m: float = MAX_PELVIS_DROP_M,
+    step_m: float = DROP_STEP_M,
     margin_m: float = 0.04,
     wrap_shift_m: float = 0.0,
     wrap_clearance_m: float = 0.0,
@@ -97,27 +86,19 @@ def reach_drop(
         wrap_clearance_m: ... and along its z [m].
         objects: Object name -> bounds, for the runner's unrolling of wraps of round objects.
     """
-    keyframes = _anchored(skill, wrap_shift_m, wrap_clearance_m, objects or {})
+    keyframes = [(str(side), T) for side, T in _anchored(skill, wrap_shift_m, wrap_clearance_m, objects or {})]
 
     def shift(drop: float) -> np.ndarray:
         planar = planar_shift_m(drop) if callable(planar_shift_m) else planar_shift_m
         return np.array([*(float(v) for v in planar), drop])
 
-    drops = np.arange(0.0, max_drop_m + 1e-9, step_m)
-    best: tuple[int, float] | None = None
-    at_zero = 0
-    for drop in drops:
-        n = _reached(kin, keyframes, shift(float(drop)), options)
-        at_zero = n if drop == 0.0 else at_zero
-        if best is None or n > best[0]:
-            best = (n, float(drop))
-        if n == len(keyframes):
-            break
-    assert best is not None
-    drop = min(best[1] + margin_m, max_drop_m) if best[0] == len(keyframes) else best[1]
-    reached = _reached(kin, keyframes, shift(drop), options) if drop != best[1] else best[0]
-    if reached < best[0]:
-        drop, reached = best[1], best[0]
+    best = lowest_reaching_drop(kin, keyframes, options, shift, max_drop_m, step_m)
+    all_reached = best.reached == len(keyframes)
+    drop = min(best.drop_m + margin_m, max_drop_m) if all_reached else best.drop_m
+    reached = reached_count(kin, keyframes, shift(drop), options) if drop != best.drop_m else best.reached
+    if reached < best.reached:
+        drop, reached = best.drop_m, best.reached
+    at_zero = best.reached_at_zero
     return ReachChoice(drop, reached, len(keyframes), at_zero)
 
 

@@ -106,6 +106,11 @@ class Robot(Strict):
     model: str = Field(description="Robot model id, e.g. unitree_g1_29dof_rev_1_0+revo2.")
     hand_limits: str = Field(description="Revo2 joint-limit set used for motor commands.")
     ee_frame: str = Field(default="{side}_ee", description="EE frame name pattern on the robot model.")
+    pelvis_drop_m: FiniteFloat = Field(
+        default=0.0, ge=0.0,
+        description="Stance the keyframes were verified at: the pelvis this far below its standing height [m]. "
+                    "Object-anchored EE poses and object poses are recorded at the standing height; their IK "
+                    "solutions are for the poses raised by this much in the robot frame.")
 
 
 class SkillV1(Strict):

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from praxis_cli.kinematics.collision import SelfCollisionChecker
+from praxis_cli.kinematics.collision import SelfCollisionChecker, without_hand_contacts
 from praxis_cli.kinematics.hand import (
     DEFAULT_MAX_STEP,
     angles_within_limits,
@@ -26,6 +26,7 @@ from praxis_cli.robots.assembly import FULL_JOINT_NAMES, SIDES
 from praxis_cli.robots.revo2 import Revo2LimitSet
 from praxis_cli.schema import Keyframe, Skill
 from praxis_cli.verification.report import KeyframeResult, PathResult, SkillReport
+from praxis_cli.verification.stance import at_stance
 
 
 @dataclass(frozen=True)
@@ -168,6 +169,15 @@ def _collision_reason(report, options: CheckOptions) -> str | None:
     return None
 
 
+def skill_checker() -> SelfCollisionChecker:
+    """The self-collision checker of skill checks: every pair but those between the two hands.
+
+    Contacts between the hands are the demonstration's (``collision.without_hand_contacts``); every other
+    pair (an arm link with the body or with the other arm, a hand with the body) counts.
+    """
+    return SelfCollisionChecker(without_hand_contacts())
+
+
 def check_skill(
     skill: Skill,
     source: str = "<skill>",
@@ -177,11 +187,15 @@ def check_skill(
 ) -> SkillReport:
     """Check every keyframe of ``skill`` and the paths between them; see the module docstring.
 
+    Contacts between the two hands are not counted (:func:`skill_checker`). A skill verified at a lowered
+    stance (``robot.pelvis_drop_m``) is checked there (``stance.at_stance``).
+
     Returns:
         The report; it never raises for an infeasible skill (``report.valid`` is False instead).
     """
+    skill = at_stance(skill)
     kin = kin or ArmKinematics(with_waist=options.with_waist)
-    checker = checker or SelfCollisionChecker()
+    checker = checker or skill_checker()
     limit_set = _hand_limit_set(skill)
     solved: dict[str, list[_Solved]] = {side: [] for side in SIDES}
     partial: list[tuple[str, int, Keyframe, object, list[str], list[str]]] = []

@@ -5,9 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from praxis_cli.kinematics import SelfCollisionChecker
-from praxis_cli.kinematics.collision import zero_configuration
+from praxis_cli.geometry import SE3
+from praxis_cli.kinematics import ArmKinematics, SelfCollisionChecker
+from praxis_cli.kinematics.collision import ee_fixed_links, without_hand_contacts, zero_configuration
 from praxis_cli.kinematics.filter_generation import generate_collision_filter
+from praxis_cli.kinematics.verify import set_arm
 from praxis_cli.robots import FULL_JOINT_NAMES, load_collision_filter
 
 IDX = {n: i for i, n in enumerate(FULL_JOINT_NAMES)}
@@ -97,3 +99,31 @@ def test_report_agrees_with_every_pair_distance() -> None:
         assert report.closest_pair == checker._pair_links(int(np.argmin(dist)))
         assert report.collision_free == (dist.min() > 0.0) == (not report.colliding_pairs)
         assert report.collision_free == (not checker.in_collision(q))
+
+
+def _hand_over_configuration() -> np.ndarray:
+    """Both arms at a Hand Over meeting point: the left's palm over the right's upright one, thumbs touching."""
+    kin = ArmKinematics()
+    right = SE3.from_rpy_xyz((np.deg2rad(-90.0), 0.0, 0.0), (0.315, -0.064, 0.20))
+    left = SE3.from_rpy_xyz((np.deg2rad(150.0), 0.0, np.deg2rad(-40.0)), (0.34, 0.006, 0.28))
+    q = zero_configuration()
+    for side, T in (("left", left), ("right", right)):
+        result = kin.solve_ik(T, side, None)
+        assert result.success
+        set_arm(q, kin, side, result.q)
+    return q
+
+
+def test_contacts_between_the_two_hands_are_left_out_of_skill_checks_and_nothing_else(checker) -> None:
+    q = _hand_over_configuration()
+    full = checker.check(q)
+    hand = lambda side, link: link in ee_fixed_links(side)  # noqa: E731
+    between = [(hand("left", a) and hand("right", b)) or (hand("right", a) and hand("left", b))
+               for a, b in full.colliding_pairs]
+    assert between and all(between)
+    lenient = SelfCollisionChecker(without_hand_contacts())
+    assert lenient.check(q).collision_free and not lenient.in_collision(q)
+    base, lenient_pairs = set(load_collision_filter().pairs), set(without_hand_contacts().pairs)
+    assert base < lenient_pairs
+    assert all({hand("left", a), hand("left", b)} == {True, False} and (hand("right", a) or hand("right", b))
+               for a, b in lenient_pairs - base)

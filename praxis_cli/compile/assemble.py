@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -114,9 +114,33 @@ def step_starts(task: Any, arms: Mapping[str, ArmResult], t_end_s: float, option
     return steps.segment_steps([(s.name, s.arm) for s in task.steps], kfs, activity, t_end_s, seg)
 
 
-def _reference(step_name: str, side: str, t_s: float, arm: ArmResult, palm: np.ndarray,
-               poses: Mapping[str, np.ndarray], task: Any, step_span: tuple[float, float]) -> str | None:
-    """The step's reference object: named in the step, else the arm's interaction in the step, else nearest."""
+DESTINATION_RADIUS_M = 0.15
+"""A held object's keyframe is relative to another object (where it is put) within this of the palm [m]."""
+
+
+def _reference(step_name: str, arm: ArmResult, palm: np.ndarray, poses: Mapping[str, np.ndarray], task: Any,
+               step_span: tuple[float, float], carried: Collection[str] = ()) -> str | None:
+    """The keyframe's reference object.
+
+    A hand carrying an object moves relative to where it is put: the nearest other object within
+    ``DESTINATION_RADIUS_M`` of the palm (the tray under the placed cup, the cup under the pouring bottle),
+    else the carried object itself, whatever the step names ("move to tray" while the tray is still far).
+    The runtime re-grounds a carried object's keyframes through the hold its hand achieved. Otherwise the
+    step's object (:func:`_step_reference`).
+    """
+    held = [n for n in carried if n in poses]
+    if not held:
+        return _step_reference(step_name, arm, palm, poses, task, step_span)
+    others = [n for n in poses if n not in held]
+    near = min(others, key=lambda n: float(np.linalg.norm(poses[n][:3, 3] - palm)), default=None)
+    if near is not None and float(np.linalg.norm(poses[near][:3, 3] - palm)) < DESTINATION_RADIUS_M:
+        return near
+    return held[0]
+
+
+def _step_reference(step_name: str, arm: ArmResult, palm: np.ndarray, poses: Mapping[str, np.ndarray],
+                    task: Any, step_span: tuple[float, float]) -> str | None:
+    """The step's object: named in the step, else the arm's interaction in the step, else the nearest."""
     names = [o.name for o in task.objects if o.name in poses]
     for name in names:
         if name in step_name.lower().split():
@@ -175,15 +199,16 @@ def draft_keyframes(side: str, arm: ArmResult, task: Any, starts: tuple[float, .
     bounds = (0.0, *starts, np.inf)
     traj, out = arm.trajectory, []
     for e in arm.selection.events:
-        t = float(traj.t_s[e.index])
+        t, frame = float(traj.t_s[e.index]), int(traj.frame_index[e.index])
         k = int(np.searchsorted(np.asarray(starts), t + 1e-9, side="right"))
-        poses = obj.poses_at(observations, int(traj.frame_index[e.index]), T_robot_camera)
-        poses = _carried(poses, int(traj.frame_index[e.index]), (arm, *others), observations, T_robot_camera)
+        poses = _carried(obj.poses_at(observations, frame, T_robot_camera), frame, (arm, *others), observations,
+                         T_robot_camera)
         T_ee = traj.T_robot_ee[e.index]
         palm = palm_points(T_ee[None], ev.PALM_IN_HAND_M)[0]
-        ref = _reference(names[k], side, t, arm, palm, poses, task, (bounds[k], bounds[k + 1]))
+        carried = [name for name, (contact, _) in _held(arm, e.index).items() if contact < frame]
+        ref = _reference(names[k], arm, palm, poses, task, (bounds[k], bounds[k + 1]), carried)
         out.append(Keyframe(
-            t_s=round(t, 6), frame_index=int(traj.frame_index[e.index]), step=names[k], interaction=e.kind,
+            t_s=round(t, 6), frame_index=frame, step=names[k], interaction=e.kind,
             T_robot_ee=Pose.from_se3(SE3.from_matrix(T_ee)), reference_object=ref,
             T_object_ee=None if ref is None else Pose.from_se3(SE3.from_matrix(obj.relative_pose(poses[ref], T_ee))),
             object_poses={n: Pose.from_se3(SE3.from_matrix(T)) for n, T in poses.items()},

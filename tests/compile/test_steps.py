@@ -74,3 +74,36 @@ def test_step_boundaries_of_each_scripted_demo_are_within_half_a_second_of_groun
     starts = assemble.step_starts(task, arms, script.duration_s, options)
     truth = [t0 for t0, _, _ in script.steps[1:]]
     np.testing.assert_allclose(starts, truth, atol=0.5)
+
+
+def test_a_carried_object_is_the_reference_until_it_nears_where_it_is_put() -> None:
+    """Hand Over's left carries the cup to the tray: relative to the cup on the way, to the tray at the place."""
+    from praxis_cli.compile import assemble, checks
+    from praxis_cli.compile import objects as obj
+    from praxis_cli.compile.events import PALM_IN_HAND_M
+    from praxis_cli.compile.options import CompileOptions
+    from praxis_cli.compile.robot_frame import palm_points
+    from praxis_cli.tasks import get_task
+    from tests.compile.script_perception import script_perception
+
+    perception, script = script_perception("hand_over")
+    task, options = get_task("hand_over"), CompileOptions(task="hand_over")
+    arms = {}
+    for side in checks.usable_sides(perception, options):
+        traj = assemble.arm_trajectory(perception.hands[side], perception.T_robot_camera, options)
+        points = obj.object_points(perception.objects, traj.frame_index, perception.T_robot_camera, task)
+        arms[side.value] = assemble.arm_keyframes(traj, points, options)
+    starts = assemble.step_starts(task, arms, script.duration_s, options)
+    left = assemble.draft_keyframes("left", arms["left"], task, starts, perception.objects, perception.T_robot_camera,
+                                    [arms["right"]])
+    contact = next(i for i, kf in enumerate(left) if kf.interaction == "contact")
+    release = next(i for i, kf in enumerate(left) if kf.interaction == "release")
+    carrying = left[contact + 1 : release]
+    refs = []
+    for kf in carrying:
+        palm = palm_points(kf.T_robot_ee.to_se3().as_matrix()[None], PALM_IN_HAND_M)[0]
+        tray = np.linalg.norm(kf.object_poses["tray"].to_se3().translation - palm)
+        assert kf.reference_object == ("tray" if tray < assemble.DESTINATION_RADIUS_M else "cup")
+        refs.append(kf.reference_object)
+    assert "cup" in refs and "tray" in refs
+    assert any(kf.step == "move to tray" and kf.reference_object == "cup" for kf in carrying)

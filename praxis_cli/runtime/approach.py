@@ -24,8 +24,10 @@ APPROACH_M = 0.10
 9.7 cm out of the palm, and it is turned at the pre-grasp (``manipulation._waypoints``)."""
 STEP_M = 0.01
 """Spacing of the IK samples along the approach [m]."""
-SAME_POSE_M = 0.005
-"""Keyframes closer than this are the same hand pose (waiting or closing in place) [m]."""
+SAME_POSE_M = 0.015
+"""Keyframes closer than this are the same hand pose (waiting or closing in place) [m]. A person's wrist
+creeps while the hand closes: 6 mm between arriving at the Hand Over cup and the closed grasp (sample demo,
+ground-truth hands), and a scripted demonstration has no two distinct keyframes within 2 cm."""
 LINE_TOLERANCE_M = 3e-4
 """IK position tolerance of the approach samples [m]."""
 LINE_TOLERANCE_RAD = 3e-3

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from praxis_cli.geometry import Side
+from praxis_cli.runtime.approach import is_grasp_approach
 from praxis_cli.runtime.regrounding import CLOSED_SUM, Anchor, anchors
 from praxis_cli.schema import Keyframe, Skill
 
@@ -92,21 +93,25 @@ def interpolate_targets(
 ) -> np.ndarray:
     """Joint target (7,) of ``side`` at knot ``k`` from the solved targets of its keyframes (index -> q).
 
-    Keyframes not yet solved are ignored; before the first solved one the arm holds ``start``.
+    Keyframes not yet solved are ignored; before the first solved one the arm holds ``start``. Before a
+    grasp approach (``approach.is_grasp_approach``) the arm waits at the pre-grasp: its straight approach
+    starts from there at the approach's own knot. Interpolated toward the grasp at the other arm's knots, a
+    Pour Water hand compiled from the demonstration swung its turned thumb into the bottle and tipped it.
     """
     t = schedule.knots[k].t_s
     kfs = schedule.keyframes[side]
-    known = sorted((kfs[i].t_s, q) for i, q in solved.items())
+    known = sorted((kfs[i].t_s, i, q) for i, q in solved.items())
     if not known:
         return np.asarray(start, float)
     if t <= known[0][0]:
         first_t = kfs[0].t_s
-        return np.asarray(start if t < first_t else known[0][1], float)
-    for (t0, q0), (t1, q1) in zip(known, known[1:], strict=False):
+        return np.asarray(start if t < first_t else known[0][2], float)
+    for (t0, _, q0), (t1, i1, q1) in zip(known, known[1:], strict=False):
         if t0 <= t <= t1:
-            s = 0.0 if t1 - t0 <= _SAME_TIME_S else (t - t0) / (t1 - t0)
+            hold = t1 - t0 <= _SAME_TIME_S or (t < t1 and is_grasp_approach(kfs, i1))
+            s = 0.0 if hold else (t - t0) / (t1 - t0)
             return (1.0 - s) * q0 + s * q1
-    return np.asarray(known[-1][1], float)
+    return np.asarray(known[-1][2], float)
 
 
 __all__ = ["CLOSED_SUM", "Knot", "OPENING_UNITS", "Schedule", "build_schedule", "interpolate_targets"]

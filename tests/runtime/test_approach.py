@@ -1,5 +1,7 @@
 """The straight final approach into a grasp keyframe (runtime/approach.py) and its use by the skill runner."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -21,7 +23,9 @@ from praxis_cli.runtime.approach import (
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.executor import Executor
 from praxis_cli.runtime.navigation import TargetSeekingPlanner
+from praxis_cli.runtime.schedule import Knot, build_schedule, interpolate_targets
 from praxis_cli.runtime.verifier import AlwaysSucceeds
+from praxis_cli.schema import Pose
 from praxis_cli.tasks import get_task
 from tests.runtime.fakes import GraspingFake, task_skill
 
@@ -32,6 +36,38 @@ def test_only_the_keyframe_where_the_open_hand_arrives_to_grasp_is_an_approach()
     left = [i for i in range(len(skill.arms.left)) if is_grasp_approach(list(skill.arms.left), i)]
     assert right == [3] and left == [4]  # the cup's side grasp (R) and its top grasp at the hand-over (L)
     assert sum(skill.arms.right[5].motor_commands) > sum(skill.arms.right[3].motor_commands)
+
+
+def _moved(kf, dp):
+    return kf.model_copy(update={"T_robot_ee": Pose.from_se3(SE3.from_translation(dp) @ kf.T_robot_ee.to_se3())})
+
+
+def test_a_wrist_creeping_while_the_hand_closes_still_closes_in_place():
+    """A person's wrist moves a few millimetres while the fingers close (6 mm at the Hand Over sample's grasp)."""
+    right = list(task_skill("hand_over").arms.right)
+    for j in (4, 5):  # the keyframes where the hand waits and closes, 6 mm and 12 mm on
+        right[j] = _moved(right[j], (0.0, 0.006 * (j - 3), 0.0))
+    assert [i for i in range(len(right)) if is_grasp_approach(right, i)] == [3]
+    right[5] = _moved(right[5], (0.0, 0.02, 0.0))  # a hand that moves on while closing is not a grasp in place
+    assert not is_grasp_approach(right, 3)
+
+
+def test_an_arm_waits_at_its_pre_grasp_until_its_approach_starts():
+    """Between a pre-grasp and a grasp approach the other arm's knots do not pull the hand toward the object."""
+    schedule = build_schedule(task_skill("hand_over"))
+    right = schedule.keyframes[Side.RIGHT]
+    i = next(i for i in range(len(right)) if is_grasp_approach(right, i))
+    q_pre, q_grasp = np.full(7, 0.1), np.full(7, 0.5)
+    mid = 0.5 * (right[i - 1].t_s + right[i].t_s)
+    between = replace(schedule, knots=(Knot(mid, right[i].step, {Side.LEFT: 0}),))
+    solved = {i - 1: q_pre, i: q_grasp}
+    assert np.allclose(interpolate_targets(between, Side.RIGHT, solved, np.zeros(7), 0), q_pre)
+    later = 0.5 * (right[i - 2].t_s + right[i - 1].t_s)  # an ordinary segment is blended
+    solved = {i - 2: q_pre, i - 1: q_grasp}
+    blend = interpolate_targets(replace(between, knots=(Knot(later, right[i].step, {}),)), Side.RIGHT, solved,
+                                np.zeros(7), 0)
+    s = (later - right[i - 2].t_s) / (right[i - 1].t_s - right[i - 2].t_s)
+    assert 0.0 < s < 1.0 and np.allclose(blend, (1 - s) * q_pre + s * q_grasp)
 
 
 def test_approach_ends_straight_along_the_palm_normal():

@@ -170,6 +170,18 @@ def _held(arm: ArmResult, index: int) -> dict[str, tuple[int, int | None]]:
     return held
 
 
+def _holds(arms: Sequence[ArmResult]) -> dict[str, list[tuple[int, int | None]]]:
+    """Object -> the (contact, release) frames of every arm's holds of it (release None: never let go)."""
+    out: dict[str, list[tuple[int, int | None]]] = {}
+    for a in arms:
+        for e in a.selection.events:
+            if e.kind == "contact" and e.object:
+                held = _held(a, e.index).get(e.object)
+                if held is not None:
+                    out.setdefault(e.object, []).append(held)
+    return out
+
+
 def _ee_at_frame(traj: ArmTrajectory, frame: int) -> np.ndarray | None:
     """The arm's EE pose (4, 4) at a recording frame, when the trajectory has a sample there."""
     i = int(np.searchsorted(traj.frame_index, frame))
@@ -198,11 +210,13 @@ def draft_keyframes(side: str, arm: ArmResult, task: Any, starts: tuple[float, .
     names = [s.name for s in task.steps]
     bounds = (0.0, *starts, np.inf)
     traj, out = arm.trajectory, []
+    holds = _holds((arm, *others))
     for e in arm.selection.events:
         t, frame = float(traj.t_s[e.index]), int(traj.frame_index[e.index])
         k = int(np.searchsorted(np.asarray(starts), t + 1e-9, side="right"))
-        poses = _carried(obj.poses_at(observations, frame, T_robot_camera), frame, (arm, *others), observations,
-                         T_robot_camera)
+        poses = obj.resting_poses(obj.poses_at(observations, frame, T_robot_camera), frame, holds, observations,
+                                  T_robot_camera)
+        poses = _carried(poses, frame, (arm, *others), observations, T_robot_camera)
         T_ee = traj.T_robot_ee[e.index]
         palm = palm_points(T_ee[None], ev.PALM_IN_HAND_M)[0]
         carried = [name for name, (contact, _) in _held(arm, e.index).items() if contact < frame]

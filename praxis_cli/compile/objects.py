@@ -50,6 +50,37 @@ def poses_at(observations: ObjectObservations, frame: int, T_robot_camera: np.nd
     return out
 
 
+def rest_interval(frame: int, holds: list[tuple[int, int | None]]) -> tuple[int, int] | None:
+    """The frames ``(first, last)`` around ``frame`` during which an object rests, or None while it is held.
+
+    ``holds``: its (contact, release) frames, from every arm (release None: never let go). It is held strictly
+    between a contact and its release; at the contact frame it still rests (the hand closes on it), from the
+    release frame on it rests again.
+    """
+    if any(contact < frame and (release is None or frame < release) for contact, release in holds):
+        return None
+    first = max((r for _, r in holds if r is not None and r <= frame), default=0)
+    last = min((c for c, _ in holds if c >= frame), default=np.iinfo(np.int64).max)
+    return first, int(last)
+
+
+def resting_poses(poses: dict[str, np.ndarray], frame: int, holds: dict[str, list[tuple[int, int | None]]],
+                  observations: ObjectObservations, T_robot_camera: np.ndarray) -> dict[str, np.ndarray]:
+    """``poses`` with each object at rest at ``frame`` filtered over its whole rest (:func:`rest_interval`).
+
+    An object at rest has one pose. Its marker, half covered by the approaching hand, gave Pour Water's cup
+    (ground-truth hands) poses 14 mm apart at consecutive keyframes of one grasp, which read as the cup being
+    carried and anchored the grasp on the wrong keyframe at run time.
+    """
+    out = dict(poses)
+    for name in sorted(poses):
+        span = rest_interval(frame, holds.get(name, []))
+        T = None if span is None else observations.pose_over(name, *span)
+        if T is not None:
+            out[name] = T_robot_camera @ T
+    return out
+
+
 def carried_poses(poses: dict[str, np.ndarray], held: dict[str, tuple[int, int | None]],
                   observations: ObjectObservations,
                   frame: int, ee_at_frame: Any, T_robot_camera: np.ndarray,

@@ -40,3 +40,37 @@ def test_an_object_grasped_out_of_sight_is_carried_from_where_it_rested_at_the_c
     obs = ObjectObservations({"block": np.array([1, 2, 16])}, {"block": np.stack([T_rest, T_rest, T_placed])})
     out = carried_poses({"block": T_rest}, {"block": (8, 14)}, obs, 12, T_ee.get, T_rc)
     np.testing.assert_allclose(out["block"], T_ee[12] @ np.linalg.inv(T_ee[8]) @ T_rest, atol=1e-9)
+
+
+def test_an_object_rests_between_a_release_and_the_next_contact() -> None:
+    from praxis_cli.compile.objects import rest_interval
+
+    holds = [(10, 20), (30, None)]
+    assert rest_interval(5, holds) == (0, 10)
+    assert rest_interval(10, holds) == (0, 10)  # the hand closes on it: still at rest
+    assert rest_interval(15, holds) is None
+    assert rest_interval(20, holds) == (20, 30)  # let go: at rest again
+    assert rest_interval(31, holds) is None  # never let go
+    assert rest_interval(7, []) == (0, np.iinfo(np.int64).max)
+
+
+def test_an_object_at_rest_has_one_pose_at_every_keyframe_of_its_rest() -> None:
+    from praxis_cli.compile.objects import resting_poses
+
+    rng = np.random.default_rng(0)
+    frames = np.arange(0, 40)
+    noisy = np.stack([SE3.from_rpy_xyz(tuple(rng.normal(0, 0.02, 3)), (0.4 + rng.normal(0, 0.007), 0.1, 0.0))
+                      .as_matrix() for _ in frames])
+    obs = ObjectObservations({"cup": frames}, {"cup": noisy})
+    holds = {"cup": [(25, None)]}
+    at = {f: resting_poses({"cup": noisy[f]}, f, holds, obs, np.eye(4))["cup"] for f in (3, 12, 25)}
+    assert np.allclose(at[3], at[12]) and np.allclose(at[3], at[25])
+    assert np.isclose(at[3][0, 3], np.median(noisy[:26, 0, 3]))
+    carried = noisy[30] @ SE3.from_translation((0.0, 0.0, 0.1)).as_matrix()
+    assert np.array_equal(resting_poses({"cup": carried}, 30, holds, obs, np.eye(4))["cup"], carried)
+
+
+def test_a_filtered_pose_over_frames_without_a_sighting_is_none() -> None:
+    obs = ObjectObservations({"cup": np.array([2, 3])}, {"cup": np.stack([np.eye(4), np.eye(4)])})
+    assert obs.pose_over("cup", 5, 9) is None and obs.pose_over("tray", 0, 9) is None
+    assert np.allclose(obs.pose_over("cup", 0, 9), np.eye(4))

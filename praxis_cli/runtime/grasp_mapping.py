@@ -44,8 +44,8 @@ def is_wrap(motors: np.ndarray | list[int]) -> bool:
     )
 
 
-def grasp_episode(keyframes: list[Keyframe], i: int) -> int | None:
-    """The closing keyframe of the grasp that keyframe ``i`` approaches or closes, else None.
+def grasp_span(keyframes: list[Keyframe], i: int) -> tuple[int, int] | None:
+    """(approach, closing) keyframes of the grasp that keyframe ``i`` approaches or closes, else None.
 
     An episode starts at a grasp approach (:func:`praxis_cli.runtime.approach.is_grasp_approach`) and runs
     through the keyframes at the same pose up to the first closed one.
@@ -54,10 +54,17 @@ def grasp_episode(keyframes: list[Keyframe], i: int) -> int | None:
         if _distance(keyframes[j], keyframes[i]) > SAME_POSE_M:
             return None
         if is_grasp_approach(keyframes, j):
-            return _closing(keyframes, j, i)
+            closing = _closing(keyframes, j, i)
+            return None if closing is None else (j, closing)
         if j < i and is_closed(keyframes[j]):
             return None
     return None
+
+
+def grasp_episode(keyframes: list[Keyframe], i: int) -> int | None:
+    """The closing keyframe of the grasp that keyframe ``i`` approaches or closes, else None (:func:`grasp_span`)."""
+    span = grasp_span(keyframes, i)
+    return None if span is None else span[1]
 
 
 def mapped_target(T_demo: SE3, keyframes: list[Keyframe], i: int, shift_m: float, clearance_m: float = 0.0,
@@ -203,6 +210,7 @@ __all__ = [
     "WRAP_MIN_THUMB_AUX_UNITS",
     "grasp_episode",
     "grasp_feedforward",
+    "grasp_span",
     "in_grasp",
     "is_wrap",
     "mapped_target",

@@ -22,7 +22,7 @@ from praxis_cli.geometry import SE3, SO3, Side
 from praxis_cli.runtime.approach import SAME_POSE_M, is_grasp_approach
 from praxis_cli.runtime.clearance import HAND_POINT_RADIUS_M, HAND_POINTS_EE, PALM_CENTRE_EE, ObjectBounds
 from praxis_cli.runtime.regrounding import is_closed
-from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule
+from praxis_cli.runtime.schedule import CLOSED_SUM, OPENING_UNITS, Schedule
 from praxis_cli.schema import Keyframe
 
 WRAP_MIN_FINGER_UNITS = 300
@@ -190,6 +190,23 @@ def in_grasp(schedule: Schedule, side: Side, k: int) -> bool:
     return i is not None and grasp_episode(schedule.keyframes[side], i) is not None
 
 
+def opening_start(keyframes: list[Keyframe], i: int) -> int | None:
+    """Where the in-place opening that keyframe ``i`` is part of began, while the hand is still closed, else None.
+
+    A person's hand opens over several frames: a compiled release has partly open keyframes (motor sum 3889 ->
+    2731 -> 1782 at the Hand Over tray) before the open one. Keyframe ``i`` is one of them when it is still
+    closed (``CLOSED_SUM``), every keyframe back to the start is more open than the one before it by more than
+    ``OPENING_UNITS``, and all lie within ``SAME_POSE_M`` of it; the start is the closed keyframe before them.
+    """
+    if i == 0 or not is_closed(keyframes[i]):
+        return None
+    j = i
+    while j > 0 and _distance(keyframes[j - 1], keyframes[i]) <= SAME_POSE_M and (
+            sum(keyframes[j - 1].motor_commands) - sum(keyframes[j].motor_commands) > OPENING_UNITS):
+        j -= 1
+    return j if j < i else None
+
+
 def _closing(keyframes: list[Keyframe], start: int, i: int) -> int | None:
     for k in range(start + 1, len(keyframes)):
         if _distance(keyframes[k], keyframes[start]) > SAME_POSE_M:
@@ -214,6 +231,7 @@ __all__ = [
     "in_grasp",
     "is_wrap",
     "mapped_target",
+    "opening_start",
     "releasing",
     "unrolled",
 ]

@@ -21,7 +21,7 @@ from praxis_cli.runtime.attempt import AttemptState, Release
 from praxis_cli.runtime.branches import BranchResult, ClearArmIK
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
-from praxis_cli.runtime.grasp_mapping import grasp_span, mapped_target
+from praxis_cli.runtime.grasp_mapping import grasp_span, mapped_target, opening_start
 from praxis_cli.runtime.loop import ControlLoop
 from praxis_cli.runtime.regrounding import Anchor, align_spin
 from praxis_cli.runtime.safety import stale
@@ -97,6 +97,10 @@ class KeyframeTargets:
         if not store and i in attempt.solved[side]:
             return ""
         kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
+        start = opening_start(schedule.keyframes[side], i)
+        if start is not None and start in attempt.solved[side]:
+            attempt.solved[side][i] = attempt.solved[side][start]  # the hand opens where it began to
+            return ""
         warm = _previous(attempt.solved[side], i)
         q0 = warm if warm is not None else self.loop.state.arm[side]
         if anchor.object is None or anchor.T_object_ee is None:

@@ -88,3 +88,21 @@ def test_a_tilted_palm_over_the_tall_bottle_is_rolled_until_the_hand_clears_it()
 def test_a_cup_wrap_that_clears_stays_as_mapped():
     T, T_cup, bounds = _mapped_side_grasp("pour_water", "cup", "side_left")
     assert unrolled(T, T_cup, bounds) is T
+
+
+def test_a_hand_opening_over_several_keyframes_opens_where_it_began():
+    """A compiled release has partly open keyframes before the open one (motor sums 3889 -> 2731 -> 1782)."""
+    from praxis_cli.runtime.grasp_mapping import opening_start
+
+    left = list(task_skill("hand_over").arms.left)
+    closed = next(i for i in range(1, len(left)) if sum(left[i].motor_commands) >= 1500
+                  and sum(left[i + 1].motor_commands) < 1500)  # the place: closed, then open at the same pose
+    assert [i for i in range(len(left)) if opening_start(left, i) is not None] == []  # scripted: opens at once
+    full = np.array(left[closed].motor_commands, dtype=float)
+    partly = [left[closed].model_copy(update={"t_s": left[closed].t_s + 0.1 * (n + 1),
+                                              "motor_commands": [int(v) for v in full * share]})
+              for n, share in enumerate((0.7, 0.45))]
+    keyframes = left[: closed + 1] + partly + left[closed + 1 :]
+    assert [opening_start(keyframes, closed + n) for n in (1, 2)] == [closed, closed]
+    assert opening_start(keyframes, closed + 3) is None  # open: the release, handled as a release
+    assert opening_start(keyframes, closed) is None

@@ -315,10 +315,10 @@ def _grasp_relation(schedule: Schedule, side: Side, i: int) -> SE3:
     the hand, closing around the cup, pushed on down and tipped it 9 deg. The grasp is one pose: where the
     hand closed.
     """
-    anchor = schedule.anchors[side][i]
-    span = grasp_span(schedule.keyframes[side], i)
-    if span is None or anchor.anchor_index != i:
-        return anchor.T_object_ee
+    anchor, keyframes = schedule.anchors[side][i], schedule.keyframes[side]
+    span = grasp_span(keyframes, i)
+    if span is None or anchor.anchor_index != i or keyframes[i].T_robot_ee == keyframes[span[1]].T_robot_ee:
+        return anchor.T_object_ee  # (a scripted grasp: the keyframes are at the closing pose already)
     closing = schedule.anchors[side][span[1]]
     at_rest = closing.object == anchor.object and closing.anchor_index == span[1]
     return closing.T_object_ee if at_rest else anchor.T_object_ee

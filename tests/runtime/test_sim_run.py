@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from mcap.reader import make_reader
@@ -72,6 +74,35 @@ def test_camera_perception_completes_pour_water_through_hidden_markers():
 )
 def test_task_completes_every_step_in_simulation(task_name, seed):
     result = _sim_run(task_name, RunConfig(), StartPose(3.0), seed=seed)
+    assert result.success, result.steps
+
+
+@pytest.fixture(scope="module")
+def compiled_hand_over(tmp_path_factory):
+    """``sample_demos/hand_over.mcap`` compiled with its recorded hand track (the ground-truth landmarks).
+
+    The geometry-only path of ``praxis compile --hand-track-topic``: ArUco on the recorded colour images for the
+    objects, the recorded hand track instead of MediaPipe (whose right hand misses this demo's pick).
+    """
+    from praxis_cli.compile import CompileOptions, compile_demo
+    from tests.compile.gt_tracks import HAND_TOPIC, copy_with_tracks
+
+    demo = tmp_path_factory.mktemp("compiled") / "hand_over_tracked.mcap"
+    copy_with_tracks(Path(__file__).parents[2] / "sample_demos" / "hand_over.mcap", demo, hands=True, objects=False)
+    result = compile_demo(demo, CompileOptions(task="hand_over", hand_track_topic=HAND_TOPIC))
+    assert result.skill.arms.left and result.skill.arms.right
+    return result.skill
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [None, 0])
+def test_hand_over_compiled_from_the_sample_demo_completes_every_step(compiled_hand_over, seed):
+    """Compile, then run: the default layout and a randomised one, 3 m straight, oracle perception."""
+    task = get_task("hand_over")
+    layout = task.default_layout() if seed is None else random_layout(task, np.random.default_rng(seed))
+    backend = backends.make_backend("sim", task, layout, BackendOptions(seed=seed or 0, start=StartPose(3.0)))
+    with backend:
+        result = run_skills(backend, task, [compiled_hand_over], RunConfig(), SessionOptions())
     assert result.success, result.steps
 
 

@@ -190,6 +190,23 @@ def in_grasp(schedule: Schedule, side: Side, k: int) -> bool:
     return i is not None and grasp_episode(schedule.keyframes[side], i) is not None
 
 
+def grasp_relation(schedule: Schedule, side: Side, i: int) -> SE3:
+    """The ΔT keyframe ``i`` is re-grounded with: for every keyframe of a grasp, the closing keyframe's.
+
+    A person's wrist creeps on while the hand closes around an object at rest (1.2 cm down into Pour Water's
+    cup after the compiled approach keyframe); the Revo2's straight approach then ended above the grasp and
+    the hand, closing around the cup, pushed on down and tipped it 9 deg. The grasp is one pose: where the
+    hand closed.
+    """
+    anchor, keyframes = schedule.anchors[side][i], schedule.keyframes[side]
+    span = grasp_span(keyframes, i)
+    if span is None or anchor.anchor_index != i or keyframes[i].T_robot_ee == keyframes[span[1]].T_robot_ee:
+        return anchor.T_object_ee  # (a scripted grasp: the keyframes are at the closing pose already)
+    closing = schedule.anchors[side][span[1]]
+    at_rest = closing.object == anchor.object and closing.anchor_index == span[1]
+    return closing.T_object_ee if at_rest else anchor.T_object_ee
+
+
 def opening_start(keyframes: list[Keyframe], i: int) -> int | None:
     """Where the in-place opening that keyframe ``i`` is part of began, while the hand is still closed, else None.
 
@@ -227,6 +244,7 @@ __all__ = [
     "WRAP_MIN_THUMB_AUX_UNITS",
     "grasp_episode",
     "grasp_feedforward",
+    "grasp_relation",
     "grasp_span",
     "in_grasp",
     "is_wrap",

@@ -21,7 +21,7 @@ from praxis_cli.runtime.attempt import AttemptState, Release
 from praxis_cli.runtime.branches import BranchResult, ClearArmIK
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
-from praxis_cli.runtime.grasp_mapping import grasp_span, mapped_target, opening_start
+from praxis_cli.runtime.grasp_mapping import grasp_relation, mapped_target, opening_start
 from praxis_cli.runtime.loop import ControlLoop
 from praxis_cli.runtime.regrounding import Anchor, align_spin
 from praxis_cli.runtime.safety import stale
@@ -159,7 +159,7 @@ class KeyframeTargets:
         """
         kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
         bounds = self.obstacles.get(anchor.object or "")
-        T_wrist = mapped_target(T_object @ _grasp_relation(schedule, side, i), schedule.keyframes[side], i,
+        T_wrist = mapped_target(T_object @ grasp_relation(schedule, side, i), schedule.keyframes[side], i,
                                 self.config.wrap_shift_m, self.config.wrap_clearance_m,
                                 None if bounds is None else (T_object, bounds))
         held = attempt.hold(side)
@@ -305,23 +305,6 @@ class KeyframeTargets:
         if bounds is None or not bounds.round_about_z or demo is None:
             return T_robot_object
         return align_spin(T_robot_object, demo.to_se3())
-
-
-def _grasp_relation(schedule: Schedule, side: Side, i: int) -> SE3:
-    """The ΔT keyframe ``i`` is re-grounded with: for every keyframe of a grasp, the closing keyframe's.
-
-    A person's wrist creeps on while the hand closes around an object at rest (1.2 cm down into Pour Water's
-    cup after the compiled approach keyframe); the Revo2's straight approach then ended above the grasp and
-    the hand, closing around the cup, pushed on down and tipped it 9 deg. The grasp is one pose: where the
-    hand closed.
-    """
-    anchor, keyframes = schedule.anchors[side][i], schedule.keyframes[side]
-    span = grasp_span(keyframes, i)
-    if span is None or anchor.anchor_index != i or keyframes[i].T_robot_ee == keyframes[span[1]].T_robot_ee:
-        return anchor.T_object_ee  # (a scripted grasp: the keyframes are at the closing pose already)
-    closing = schedule.anchors[side][span[1]]
-    at_rest = closing.object == anchor.object and closing.anchor_index == span[1]
-    return closing.T_object_ee if at_rest else anchor.T_object_ee
 
 
 def _implied_anchor(T_carried: SE3, keyframes: list[Keyframe], name: str, anchor_index: int, i: int) -> SE3:

@@ -56,8 +56,8 @@ def test_a_pick_ends_after_the_lift_and_a_transport_where_the_other_arm_starts()
     assert step_of(13.6, names, starts) == "place cup"
 
 
-@pytest.mark.parametrize("task_name", TASK_NAMES)
-def test_step_boundaries_of_each_scripted_demo_are_within_half_a_second_of_ground_truth(task_name: str) -> None:
+def _scripted_arms(task_name: str):  # noqa: ANN202 - (perception, script, task, arms, starts)
+    """Compile's per-arm keyframes and step starts on a task's scripted (exact) perception."""
     from praxis_cli.compile import assemble, checks
     from praxis_cli.compile import objects as obj
     from praxis_cli.compile.options import CompileOptions
@@ -71,29 +71,23 @@ def test_step_boundaries_of_each_scripted_demo_are_within_half_a_second_of_groun
         traj = assemble.arm_trajectory(perception.hands[side], perception.T_robot_camera, options)
         points = obj.object_points(perception.objects, traj.frame_index, perception.T_robot_camera, task)
         arms[side.value] = assemble.arm_keyframes(traj, points, options)
-    starts = assemble.step_starts(task, arms, script.duration_s, options)
+    return perception, script, task, arms, assemble.step_starts(task, arms, script.duration_s, options)
+
+
+@pytest.mark.parametrize("task_name", TASK_NAMES)
+def test_step_boundaries_of_each_scripted_demo_are_within_half_a_second_of_ground_truth(task_name: str) -> None:
+    _, script, _, _, starts = _scripted_arms(task_name)
     truth = [t0 for t0, _, _ in script.steps[1:]]
     np.testing.assert_allclose(starts, truth, atol=0.5)
 
 
 def test_a_carried_object_is_the_reference_until_it_nears_where_it_is_put() -> None:
     """Hand Over's left carries the cup to the tray: relative to the cup on the way, to the tray at the place."""
-    from praxis_cli.compile import assemble, checks
-    from praxis_cli.compile import objects as obj
+    from praxis_cli.compile import assemble
     from praxis_cli.compile.events import PALM_IN_HAND_M
-    from praxis_cli.compile.options import CompileOptions
     from praxis_cli.compile.robot_frame import palm_points
-    from praxis_cli.tasks import get_task
-    from tests.compile.script_perception import script_perception
 
-    perception, script = script_perception("hand_over")
-    task, options = get_task("hand_over"), CompileOptions(task="hand_over")
-    arms = {}
-    for side in checks.usable_sides(perception, options):
-        traj = assemble.arm_trajectory(perception.hands[side], perception.T_robot_camera, options)
-        points = obj.object_points(perception.objects, traj.frame_index, perception.T_robot_camera, task)
-        arms[side.value] = assemble.arm_keyframes(traj, points, options)
-    starts = assemble.step_starts(task, arms, script.duration_s, options)
+    perception, _, task, arms, starts = _scripted_arms("hand_over")
     left = assemble.draft_keyframes("left", arms["left"], task, starts, perception.objects, perception.T_robot_camera,
                                     [arms["right"]])
     contact = next(i for i, kf in enumerate(left) if kf.interaction == "contact")

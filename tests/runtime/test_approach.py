@@ -182,7 +182,7 @@ def test_a_path_whose_ik_jumps_to_another_branch_is_refused():
 
 def test_every_keyframe_of_a_grasp_is_regrounded_with_the_closing_keyframes_relation():
     """The straight approach ends where the hand closed, not 1.2 cm short where the person's hand arrived."""
-    from praxis_cli.runtime.grounding import _grasp_relation
+    from praxis_cli.runtime.grasp_mapping import grasp_relation
 
     skill = task_skill("hand_over")
     right = list(skill.arms.right)
@@ -191,7 +191,7 @@ def test_every_keyframe_of_a_grasp_is_regrounded_with_the_closing_keyframes_rela
     schedule = build_schedule(skill.model_copy(update={"arms": skill.arms.model_copy(update={"right": right})}))
     closing = schedule.anchors[Side.RIGHT][5].T_object_ee
     for i in (3, 4, 5):
-        assert np.allclose(_grasp_relation(schedule, Side.RIGHT, i).as_matrix(), closing.as_matrix())
+        assert np.allclose(grasp_relation(schedule, Side.RIGHT, i).as_matrix(), closing.as_matrix())
     assert not np.allclose(schedule.anchors[Side.RIGHT][3].T_object_ee.as_matrix(), closing.as_matrix())
     lift = schedule.anchors[Side.RIGHT][6]  # after the grasp: its own relation
-    assert _grasp_relation(schedule, Side.RIGHT, 6) is lift.T_object_ee
+    assert grasp_relation(schedule, Side.RIGHT, 6) is lift.T_object_ee

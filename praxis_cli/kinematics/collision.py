@@ -88,6 +88,7 @@ def _checker_parts(
     return model, geom, owners
 
 
+@functools.lru_cache(maxsize=2)
 def ee_fixed_links(side: str) -> frozenset[str]:
     """Links whose pose the ``{side}_ee`` pose alone fixes: the wrist yaw link, the hand base and the fingers."""
     fingers = {j.replace("_joint", "_link") for j in hand_joint_names(side)}

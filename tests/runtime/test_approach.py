@@ -70,6 +70,60 @@ def test_an_arm_waits_at_its_pre_grasp_until_its_approach_starts():
     assert 0.0 < s < 1.0 and np.allclose(blend, (1 - s) * q_pre + s * q_grasp)
 
 
+class _RightArmAndHandFake(GraspingFake):
+    """Records the right arm's joint commands and whether its hand is commanded closed (flexion >= 400)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.right_q: list[np.ndarray] = []
+        self.right_closed: list[bool] = []
+
+    def command(self, command):
+        sent = super().command(command)
+        if Side.RIGHT in sent.arm_q:
+            self.right_q.append(np.array(sent.arm_q[Side.RIGHT]))
+            motors = sent.hand_motors.get(Side.RIGHT, np.zeros(6))
+            self.right_closed.append(bool(np.mean(np.asarray(motors)[[0, 2, 3, 4, 5]]) >= 400))
+        return sent
+
+
+def _with_left_knot_before_right_approach(skill):
+    """Pour Water with a left keyframe (the left holding still) between the right's pre-grasp and approach."""
+    right, left = list(skill.arms.right), list(skill.arms.left)
+    i = next(i for i in range(len(right)) if is_grasp_approach(right, i))
+    t_mid = 0.5 * (right[i - 1].t_s + right[i].t_s)
+    held = max((k for k in left if k.t_s < t_mid), key=lambda k: k.t_s)
+    left = sorted([*left, held.model_copy(update={"t_s": t_mid, "step": right[i].step})], key=lambda k: k.t_s)
+    return skill.model_copy(update={"arms": skill.arms.model_copy(update={"left": left})})
+
+
+def test_an_arm_waits_at_the_robots_own_pre_grasp_while_the_other_arm_moves():
+    """Replaced by the robot's pre-grasp, the person's is not visited on the other arm's knot before the approach.
+
+    A compiled Pour Water hand went from the robot's pre-grasp back to the person's, beside the bottle, and
+    tipped it; from the robot's pre-grasp on, the hand now stays on the grasp's palm-normal line.
+    """
+    from praxis_cli.runtime.manipulation import PREGRASP_BACKOFFS_M
+
+    task = get_task("pour_water")
+    backend = _RightArmAndHandFake(task.default_layout().poses)
+    backend.connect()
+    perception = OracleEstimator(backend.object_poses, OracleConfig(position_noise_m=0.0, rotation_noise_rad=0.0))
+    skill = _with_left_knot_before_right_approach(task_skill("pour_water"))
+    config = RunConfig(navigate=False, max_retries=0)
+    Executor(backend, perception, TargetSeekingPlanner(), AlwaysSucceeds(), config).run([skill])
+    kin = ArmKinematics()
+    g = backend.right_closed.index(True)  # where the hand begins to close on the bottle
+    T_grasp = kin.forward(backend.right_q[g], "right")
+    normal, p_grasp = T_grasp.rotation.as_matrix()[:, 2], T_grasp.translation
+    ee = np.array([kin.forward(q, "right").translation for q in backend.right_q[:g]])
+    starts = [np.linalg.norm(ee - (p_grasp - b * normal), axis=1) for b in PREGRASP_BACKOFFS_M]
+    arrived = min(int(np.argmax(d < 0.002)) for d in starts if (d < 0.002).any())
+    rel = ee[arrived:] - p_grasp
+    off_line = np.linalg.norm(rel - (rel @ normal)[:, None] * normal, axis=1)
+    assert len(rel) > 10 and off_line.max() < 0.003, off_line.max()
+
+
 def test_approach_ends_straight_along_the_palm_normal():
     T_grasp = SE3.from_rpy_xyz((0.9, 0.1, -0.3), (0.35, -0.2, 0.05))
     T_from = SE3.from_rpy_xyz((0.5, 0.0, 0.2), (0.25, -0.3, 0.15))

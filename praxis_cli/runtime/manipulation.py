@@ -336,7 +336,9 @@ class SkillRunner:
             T_demo_object = kf.object_poses.get(anchor.object)
             T_ee_object = (relative_pose(T_demo_object.to_se3(), kf.T_robot_ee.to_se3()).inverse()
                            if T_demo_object is not None else kf.T_object_ee.to_se3().inverse())
-            held = attempt.in_hand.get(side)
+            # A hand that has begun to open still holds what it carried: a compiled release opens over
+            # several keyframes, and its partly open one was checked through the person's grasp (46 mm off).
+            held = attempt.in_hand.get(side) or (attempt.releasing.get(side) if anchor.held else None)
             holds_it = held is not None and held[0] == anchor.object
             if holds_it:
                 T_ee_object = held[1]  # the grasp the robot achieved, not the human's

@@ -222,3 +222,44 @@ def test_the_knot_before_a_hand_opens_is_checked_through_the_grasp_it_achieved()
     expected = next(e.T_ee_object for e in at.expectations if e.side is Side.RIGHT and e.object == "bottle")
     shift = float(np.linalg.norm(expected.translation - measured.translation))
     assert shift < 0.002, f"knot {k} checked through a grasp {1000 * shift:.0f} mm from the measured one"
+
+
+def _opening_over_two_keyframes(skill, side: str, step: str):
+    """``skill`` with ``side``'s release in ``step`` spread over a partly open keyframe, still closed, 12 mm
+    further down with what it holds (a compiled release: a person's hand opens over several frames)."""
+    arms = list(getattr(skill.arms, side))
+    i = next(i for i, kf in enumerate(arms) if kf.step == step and sum(kf.motor_commands) < 1500
+             and i > 0 and sum(arms[i - 1].motor_commands) >= 1500)
+    closed, opened = arms[i - 1], arms[i]
+    down = SE3.from_translation((0.0, 0.0, -0.012))  # moved on (regrounding.MOVED_M): still carried
+    poses = dict(closed.object_poses)
+    poses[closed.reference_object] = Pose.from_se3(down @ poses[closed.reference_object].to_se3())
+    arms.insert(i, closed.model_copy(update={
+        "t_s": 0.5 * (closed.t_s + opened.t_s), "T_robot_ee": Pose.from_se3(down @ closed.T_robot_ee.to_se3()),
+        "object_poses": poses, "motor_commands": [int(0.7 * m) for m in closed.motor_commands]}))  # sum >= 1500
+    return skill.model_copy(update={"arms": skill.arms.model_copy(update={side: arms})})
+
+
+def test_a_hand_opening_over_several_keyframes_is_checked_through_the_grasp_it_achieved():
+    """At the partly open keyframe, too: through the person's grasp, a cup put down where it had rested read as
+    "left at its resting pose" (compiled Pour Water, 6 of 33 layouts)."""
+    from praxis_cli.runtime.schedule import build_schedule
+
+    task = get_task("pour_water")
+    backend = GraspingFake(task.default_layout().poses)
+    backend.connect()
+    verifier = RecordingVerifier()
+    skill = _opening_over_two_keyframes(task_skill("pour_water"), "right", "place bottle")
+    config = RunConfig(navigate=False, calibrate=False, max_retries=0)
+    Executor(backend, OracleEstimator(backend.object_poses, EXACT), TargetSeekingPlanner(), verifier, config).run(
+        [skill])
+    schedule = build_schedule(skill)
+    k = next(k for k in range(1, len(schedule.knots))
+             if schedule.hand_closed_after(Side.RIGHT, k - 1) and not schedule.hand_closed_after(Side.RIGHT, k))
+    partly = k + 1  # closed still, opening from the knot before
+    assert sum(schedule.motors(Side.RIGHT, partly)) >= 1500 > sum(schedule.motors(Side.RIGHT, partly + 1))
+    before, at = (next(q for q in verifier.queries if q.keyframe == j) for j in (k, partly))
+    measured = before.T_robot_ee[Side.RIGHT].inverse() @ before.perceived["bottle"]
+    expected = next(e.T_ee_object for e in at.expectations if e.side is Side.RIGHT and e.object == "bottle")
+    shift = float(np.linalg.norm(expected.translation - measured.translation))
+    assert shift < 0.002, f"knot {partly} checked through a grasp {1000 * shift:.0f} mm from the measured one"

@@ -193,14 +193,39 @@ def _at_frame(arm: ArmResult, frame: int) -> int:
     return max(int(np.searchsorted(arm.trajectory.frame_index, frame, side="right")) - 1, 0)
 
 
-def _carried(poses: dict[str, np.ndarray], frame: int, arms: Sequence[ArmResult],
-             observations: ObjectObservations, T_robot_camera: np.ndarray) -> dict[str, np.ndarray]:
-    """``poses`` with the objects each arm holds at ``frame`` carried with that hand (objects.carried_poses)."""
-    for a in arms:
-        held = _held(a, _at_frame(a, frame))
-        poses = obj.carried_poses(poses, held, observations, frame, lambda f, a=a: _ee_at_frame(a.trajectory, f),
-                                  T_robot_camera)
-    return poses
+def object_poses(frame: int, arms: Sequence[ArmResult], observations: ObjectObservations,
+                 T_robot_camera: np.ndarray, task: Any) -> dict[str, np.ndarray]:
+    """Object -> ``T_robot_object`` (4, 4) at a recording frame.
+
+    At rest: ``objects.resting_poses``; held: carried by the hand that holds it (``objects.carried_poses``),
+    from the object's pose at that hand's contact.
+    """
+    holds, pivots = _holds(arms), obj.marker_centres(task)
+    sightings = obj.poses_at(observations, frame, T_robot_camera)
+
+    def unseen(name: str, rest: tuple[int, int]) -> np.ndarray | None:
+        """The pose of an object never seen at ``rest``, from the hand that grasps it at the rest's end."""
+        for a in arms:
+            hold = _held(a, _at_frame(a, rest[1])).get(name)
+            T_ee = _ee_at_frame(a.trajectory, rest[1])
+            if hold is None or hold[0] != rest[1] or T_ee is None or name not in sightings:
+                continue
+            pivot_ee = obj.pivot_in_hand(name, hold, observations, lambda g, a=a: _ee_at_frame(a.trajectory, g),
+                                         T_robot_camera, pivots.get(name, np.zeros(3)))
+            if pivot_ee is not None:
+                return obj.unseen_rest_pose(sightings[name], pivots.get(name, np.zeros(3)), T_ee, pivot_ee)
+        return None
+
+    def at(f: int) -> dict[str, np.ndarray]:
+        poses = obj.resting_poses(obj.poses_at(observations, f, T_robot_camera), f, holds, observations,
+                                  T_robot_camera, pivots, unseen)
+        for a in arms:
+            poses = obj.carried_poses(poses, _held(a, _at_frame(a, f)), observations, f,
+                                      lambda g, a=a: _ee_at_frame(a.trajectory, g), T_robot_camera,
+                                      grasped=lambda name, g: at(g).get(name), pivots=pivots)
+        return poses
+
+    return at(frame)
 
 
 def draft_keyframes(side: str, arm: ArmResult, task: Any, starts: tuple[float, ...],
@@ -210,13 +235,10 @@ def draft_keyframes(side: str, arm: ArmResult, task: Any, starts: tuple[float, .
     names = [s.name for s in task.steps]
     bounds = (0.0, *starts, np.inf)
     traj, out = arm.trajectory, []
-    holds = _holds((arm, *others))
     for e in arm.selection.events:
         t, frame = float(traj.t_s[e.index]), int(traj.frame_index[e.index])
         k = int(np.searchsorted(np.asarray(starts), t + 1e-9, side="right"))
-        poses = obj.resting_poses(obj.poses_at(observations, frame, T_robot_camera), frame, holds, observations,
-                                  T_robot_camera)
-        poses = _carried(poses, frame, (arm, *others), observations, T_robot_camera)
+        poses = object_poses(frame, (arm, *others), observations, T_robot_camera, task)
         T_ee = traj.T_robot_ee[e.index]
         palm = palm_points(T_ee[None], ev.PALM_IN_HAND_M)[0]
         carried = [name for name, (contact, _) in _held(arm, e.index).items() if contact < frame]

@@ -1,7 +1,9 @@
 import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from praxis_cli.compile.objects import carried_poses, relative_pose
-from praxis_cli.geometry import SE3
+from praxis_cli.geometry import SE3, SO3
 from praxis_cli.perception.objects import ObjectObservations
 
 
@@ -74,3 +76,80 @@ def test_a_filtered_pose_over_frames_without_a_sighting_is_none() -> None:
     obs = ObjectObservations({"cup": np.array([2, 3])}, {"cup": np.stack([np.eye(4), np.eye(4)])})
     assert obs.pose_over("cup", 5, 9) is None and obs.pose_over("tray", 0, 9) is None
     assert np.allclose(obs.pose_over("cup", 0, 9), np.eye(4))
+
+
+@settings(max_examples=60, deadline=None)
+@given(yaw=st.floats(-3.1, 3.1), tilt_deg=st.floats(0.0, 9.9), tilt_axis=st.floats(-3.1, 3.1),
+       pivot=st.tuples(*[st.floats(-0.1, 0.1)] * 3))
+def test_a_nearly_upright_object_at_rest_stands_upright_about_its_markers(yaw, tilt_deg, tilt_axis, pivot) -> None:
+    from praxis_cli.compile.objects import stood_upright
+
+    axis = np.array([np.cos(tilt_axis), np.sin(tilt_axis), 0.0])
+    tilt = SO3.exp(np.deg2rad(tilt_deg) * axis)
+    T = (SE3(tilt @ SO3.from_rpy(0.0, 0.0, yaw), np.array([0.4, -0.1, 0.05]))).as_matrix()
+    out = stood_upright(T, np.asarray(pivot))
+    np.testing.assert_allclose(out[:3, 2], (0.0, 0.0, 1.0), atol=1e-12)  # upright
+    np.testing.assert_allclose(out[:3, :3] @ pivot + out[:3, 3], T[:3, :3] @ pivot + T[:3, 3], atol=1e-12)
+    turn = np.arctan2(out[1, 0], out[0, 0]) - yaw  # the yaw is kept, up to what the tilt itself turns
+    assert abs(np.angle(np.exp(1j * turn))) <= np.deg2rad(tilt_deg) ** 2 / 2 + 1e-9
+    T_over = SE3(SO3.exp(np.deg2rad(10.5) * axis), np.zeros(3)).as_matrix()
+    assert np.array_equal(stood_upright(T_over, np.asarray(pivot)), T_over)  # a lying object is kept
+
+
+def test_an_object_at_rest_never_seen_there_takes_its_nearest_sighting_stood_upright() -> None:
+    from praxis_cli.compile.objects import resting_poses
+
+    tilted = SE3(SO3.from_rpy(0.05, 0.0, 0.3), np.array([0.4, 0.1, 0.0])).as_matrix()
+    obs = ObjectObservations({"cup": np.array([30])}, {"cup": tilted[None]})
+    pivot = np.array([-0.04, 0.0, 0.04])
+    out = resting_poses({"cup": tilted}, 10, {"cup": [(20, None)]}, obs, np.eye(4), {"cup": pivot})["cup"]
+    np.testing.assert_allclose(out[:3, 2], (0.0, 0.0, 1.0), atol=1e-12)
+    np.testing.assert_allclose(out[:3, :3] @ pivot + out[:3, 3], tilted[:3, :3] @ pivot + tilted[:3, 3], atol=1e-12)
+
+
+def _turned_about(T: np.ndarray, pivot: np.ndarray, rotvec: np.ndarray) -> np.ndarray:
+    """``T`` turned by ``rotvec`` (object frame) about its point ``pivot``: a sighting whose rotation is off."""
+    turn = SE3.from_translation(pivot) @ SE3(SO3.exp(rotvec), np.zeros(3)) @ SE3.from_translation(-pivot)
+    return T @ turn.as_matrix()
+
+
+def test_a_held_object_is_carried_with_its_rest_rotation_and_its_sighted_position_in_the_hand() -> None:
+    """Sightings in the hand turned several degrees about the marker: the carry keeps the rest's rotation."""
+    rng = np.random.default_rng(6)
+    T_ee = {f: SE3.exp(rng.normal(size=6)).as_matrix() for f in range(30)}
+    T_ee_obj = SE3.exp(rng.normal(size=6) * 0.1).as_matrix()  # the grasp, fixed while held from frame 10
+    pivot = np.array([-0.04, 0.0, 0.04])
+    seen = np.arange(11, 30)
+    T_ro = np.stack([_turned_about(T_ee[f] @ T_ee_obj, pivot, rng.normal(0, 0.08, 3)) for f in seen])
+    obs = ObjectObservations({"cup": seen}, {"cup": T_ro})
+    T_contact = T_ee[10] @ T_ee_obj  # where it rested, well seen before the grasp
+
+    def grasped(name, frame):
+        assert (name, frame) == ("cup", 10)
+        return T_contact
+
+    out = carried_poses({"cup": T_ro[9]}, {"cup": (10, None)}, obs, 20, T_ee.get, np.eye(4), grasped=grasped,
+                        pivots={"cup": pivot})["cup"]
+    np.testing.assert_allclose(out[:3, :3], (T_ee[20] @ T_ee_obj)[:3, :3], atol=1e-9)
+    error = np.linalg.norm(out[:3, 3] - (T_ee[20] @ T_ee_obj)[:3, 3])
+    assert error < 1e-9  # the marker centre is where every sighting put it
+    sighted = np.linalg.norm(T_ro[9][:3, 3] - (T_ee[20] @ T_ee_obj)[:3, 3])
+    assert sighted > 0.001  # the turned sighting itself had moved the origin
+
+
+def test_an_object_never_seen_at_rest_rests_where_the_grasping_hand_took_it() -> None:
+    from praxis_cli.compile.objects import pivot_in_hand, unseen_rest_pose
+
+    rng = np.random.default_rng(7)
+    T_ee = {f: SE3.exp(rng.normal(size=6)).as_matrix() for f in range(30)}
+    T_ee_obj = SE3.exp(rng.normal(size=6) * 0.1).as_matrix()
+    pivot = np.array([-0.04, 0.0, 0.04])
+    seen = np.array([12, 14, 20])  # first seen 2 frames after the contact at 10, already lifted
+    obs = ObjectObservations({"cup": seen}, {"cup": np.stack([T_ee[f] @ T_ee_obj for f in seen])})
+    pivot_ee = pivot_in_hand("cup", (10, 25), obs, T_ee.get, np.eye(4), pivot)
+    np.testing.assert_allclose(pivot_ee, T_ee_obj[:3, :3] @ pivot + T_ee_obj[:3, 3], atol=1e-12)
+    assert pivot_in_hand("cup", (20, 25), obs, T_ee.get, np.eye(4), pivot) is None  # no sighting after the contact
+    rest = unseen_rest_pose(T_ee[12] @ T_ee_obj, pivot, T_ee[10], pivot_ee)
+    expected = T_ee[10] @ T_ee_obj
+    np.testing.assert_allclose(rest[:3, :3] @ pivot + rest[:3, 3], expected[:3, :3] @ pivot + expected[:3, 3],
+                               atol=1e-12)

@@ -201,10 +201,10 @@ def object_poses(frame: int, arms: Sequence[ArmResult], observations: ObjectObse
     from the object's pose at that hand's contact.
     """
     holds, pivots = _holds(arms), obj.marker_centres(task)
-    sightings = obj.poses_at(observations, frame, T_robot_camera)
 
     def unseen(name: str, rest: tuple[int, int]) -> np.ndarray | None:
         """The pose of an object never seen at ``rest``, from the hand that grasps it at the rest's end."""
+        sightings = obj.poses_at(observations, rest[1], T_robot_camera)  # the nearest to the grasp
         for a in arms:
             hold = _held(a, _at_frame(a, rest[1])).get(name)
             T_ee = _ee_at_frame(a.trajectory, rest[1])

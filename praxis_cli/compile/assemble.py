@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
-from collections.abc import Collection, Mapping, Sequence
+import functools
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -193,12 +195,13 @@ def _at_frame(arm: ArmResult, frame: int) -> int:
     return max(int(np.searchsorted(arm.trajectory.frame_index, frame, side="right")) - 1, 0)
 
 
-def object_poses(frame: int, arms: Sequence[ArmResult], observations: ObjectObservations,
-                 T_robot_camera: np.ndarray, task: Any) -> dict[str, np.ndarray]:
-    """Object -> ``T_robot_object`` (4, 4) at a recording frame.
+def object_poses(arms: Sequence[ArmResult], observations: ObjectObservations, T_robot_camera: np.ndarray,
+                 task: Any) -> Callable[[int], dict[str, np.ndarray]]:
+    """A function of a recording frame: object -> ``T_robot_object`` (4, 4) there (read-only; cached).
 
     At rest: ``objects.resting_poses``; held: carried by the hand that holds it (``objects.carried_poses``),
-    from the object's pose at that hand's contact.
+    from the object's pose at that hand's contact. A later arm in ``arms`` overrides an earlier one where both
+    hold an object (a hand-over).
     """
     holds, pivots = _holds(arms), obj.marker_centres(task)
 
@@ -216,6 +219,7 @@ def object_poses(frame: int, arms: Sequence[ArmResult], observations: ObjectObse
                 return obj.unseen_rest_pose(sightings[name], pivots.get(name, np.zeros(3)), T_ee, pivot_ee)
         return None
 
+    @functools.cache
     def at(f: int) -> dict[str, np.ndarray]:
         poses = obj.resting_poses(obj.poses_at(observations, f, T_robot_camera), f, holds, observations,
                                   T_robot_camera, pivots, unseen)
@@ -223,9 +227,9 @@ def object_poses(frame: int, arms: Sequence[ArmResult], observations: ObjectObse
             poses = obj.carried_poses(poses, _held(a, _at_frame(a, f)), observations, f,
                                       lambda g, a=a: _ee_at_frame(a.trajectory, g), T_robot_camera,
                                       grasped=lambda name, g: at(g).get(name), pivots=pivots)
-        return poses
+        return MappingProxyType(poses)
 
-    return at(frame)
+    return at
 
 
 def draft_keyframes(side: str, arm: ArmResult, task: Any, starts: tuple[float, ...],
@@ -235,10 +239,11 @@ def draft_keyframes(side: str, arm: ArmResult, task: Any, starts: tuple[float, .
     names = [s.name for s in task.steps]
     bounds = (0.0, *starts, np.inf)
     traj, out = arm.trajectory, []
+    poses_at = object_poses((arm, *others), observations, T_robot_camera, task)
     for e in arm.selection.events:
         t, frame = float(traj.t_s[e.index]), int(traj.frame_index[e.index])
         k = int(np.searchsorted(np.asarray(starts), t + 1e-9, side="right"))
-        poses = object_poses(frame, (arm, *others), observations, T_robot_camera, task)
+        poses = poses_at(frame)
         T_ee = traj.T_robot_ee[e.index]
         palm = palm_points(T_ee[None], ev.PALM_IN_HAND_M)[0]
         carried = [name for name, (contact, _) in _held(arm, e.index).items() if contact < frame]

@@ -211,12 +211,16 @@ def pivot_in_hand(name: str, hold: tuple[int, int | None], observations: ObjectO
     """
     contact, release = hold
     seen = observations.frames[name]
-    points = [
-        _apply(np.linalg.inv(T_ee), _apply(T_robot_camera @ observations.T_camera_object[name][i], pivot))
-        for i in np.flatnonzero((seen > contact) & (seen <= (np.inf if release is None else release)))
-        if (T_ee := ee_at_frame(int(seen[i]))) is not None
-    ]
-    return np.median(np.array(points), axis=0) if points else None
+    inside = np.flatnonzero((seen > contact) & (seen <= (np.inf if release is None else release)))
+    T_ee = [ee_at_frame(int(seen[i])) for i in inside]
+    keep = [j for j, T in enumerate(T_ee) if T is not None]
+    if not keep:
+        return None
+    T_ee_robot = np.linalg.inv(np.stack([T_ee[j] for j in keep]))  # (N, 4, 4)
+    T_obj = T_robot_camera @ observations.T_camera_object[name][inside[keep]]
+    p_robot = T_obj[:, :3, :3] @ pivot + T_obj[:, :3, 3]
+    p_ee = (T_ee_robot[:, :3, :3] @ p_robot[:, :, None])[:, :, 0] + T_ee_robot[:, :3, 3]
+    return np.median(p_ee, axis=0)
 
 
 def unseen_rest_pose(T_sighting: np.ndarray, pivot: np.ndarray, T_ee_contact: np.ndarray,

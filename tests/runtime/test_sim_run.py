@@ -78,31 +78,41 @@ def test_task_completes_every_step_in_simulation(task_name, seed):
 
 
 @pytest.fixture(scope="module")
-def compiled_hand_over(tmp_path_factory):
-    """``sample_demos/hand_over.mcap`` compiled with its recorded hand track (the ground-truth landmarks).
+def compiled(tmp_path_factory):
+    """Task -> its sample demo compiled with its recorded hand track (the ground-truth landmarks), once.
 
     The geometry-only path of ``praxis compile --hand-track-topic``: ArUco on the recorded colour images for the
-    objects, the recorded hand track instead of MediaPipe (whose right hand misses this demo's pick).
+    objects, the recorded hand track instead of MediaPipe (whose right hand misses these demos' picks, hidden
+    behind the cup and the bottle it takes: docs/HANDS.md).
     """
     from praxis_cli.compile import CompileOptions, compile_demo
     from tests.compile.gt_tracks import HAND_TOPIC, copy_with_tracks
 
-    demo = tmp_path_factory.mktemp("compiled") / "hand_over_tracked.mcap"
-    copy_with_tracks(Path(__file__).parents[2] / "sample_demos" / "hand_over.mcap", demo, hands=True, objects=False)
-    result = compile_demo(demo, CompileOptions(task="hand_over", hand_track_topic=HAND_TOPIC))
-    assert result.skill.arms.left and result.skill.arms.right
-    return result.skill
+    skills = {}
+
+    def skill(task_name: str):
+        if task_name not in skills:
+            demo = tmp_path_factory.mktemp("compiled") / f"{task_name}_tracked.mcap"
+            sample = Path(__file__).parents[2] / "sample_demos" / f"{task_name}.mcap"
+            copy_with_tracks(sample, demo, hands=True, objects=False)
+            result = compile_demo(demo, CompileOptions(task=task_name, hand_track_topic=HAND_TOPIC))
+            assert result.skill.arms.left and result.skill.arms.right
+            skills[task_name] = result.skill
+        return skills[task_name]
+
+    return skill
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("task_name", ["hand_over", "pour_water"])
 @pytest.mark.parametrize("seed", [None, 0])
-def test_hand_over_compiled_from_the_sample_demo_completes_every_step(compiled_hand_over, seed):
+def test_a_skill_compiled_from_the_sample_demo_completes_every_step(compiled, task_name, seed):
     """Compile, then run: the default layout and a randomised one, 3 m straight, oracle perception."""
-    task = get_task("hand_over")
+    task = get_task(task_name)
     layout = task.default_layout() if seed is None else random_layout(task, np.random.default_rng(seed))
     backend = backends.make_backend("sim", task, layout, BackendOptions(seed=seed or 0, start=StartPose(3.0)))
     with backend:
-        result = run_skills(backend, task, [compiled_hand_over], RunConfig(), SessionOptions())
+        result = run_skills(backend, task, [compiled(task_name)], RunConfig(), SessionOptions())
     assert result.success, result.steps
 
 

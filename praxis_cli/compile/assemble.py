@@ -196,7 +196,7 @@ def _at_frame(arm: ArmResult, frame: int) -> int:
 
 
 def object_poses(arms: Sequence[ArmResult], observations: ObjectObservations, T_robot_camera: np.ndarray,
-                 task: Any) -> Callable[[int], dict[str, np.ndarray]]:
+                 task: Any) -> Callable[[int], Mapping[str, np.ndarray]]:
     """A function of a recording frame: object -> ``T_robot_object`` (4, 4) there (read-only; cached).
 
     At rest: ``objects.resting_poses``; held: carried by the hand that holds it (``objects.carried_poses``),
@@ -220,7 +220,7 @@ def object_poses(arms: Sequence[ArmResult], observations: ObjectObservations, T_
         return None
 
     @functools.cache
-    def at(f: int) -> dict[str, np.ndarray]:
+    def at(f: int) -> Mapping[str, np.ndarray]:
         poses = obj.resting_poses(obj.poses_at(observations, f, T_robot_camera), f, holds, observations,
                                   T_robot_camera, pivots, unseen)
         for a in arms:

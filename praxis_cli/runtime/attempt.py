@@ -63,9 +63,6 @@ class AttemptState:
     Attributes:
         grounded: (side, keyframe index) -> the object pose that keyframe was re-grounded on.
         solved: Side -> keyframe index -> its IK solution (7,) [rad].
-        waits: Side -> keyframe index -> the robot's pre-grasp (7,) [rad] that replaced that keyframe's target
-            (``SkillRunner._use_robot_pregrasps``): the arm waits there until its approach, while its IK
-            solution in ``solved`` stays the warm start of the next keyframe.
         in_hand: Side -> (object, measured ``T_ee_object``) of what that hand holds now (set after its closure).
         releasing: Side -> the last hold of a hand that opens on its way to the next knot: that knot's target
             keeps the object where the grasp holds it (the hand lets go in place, as demonstrated).
@@ -81,7 +78,6 @@ class AttemptState:
 
     grounded: dict[tuple[Side, int], SE3] = field(default_factory=dict)
     solved: dict[Side, dict[int, np.ndarray]] = field(default_factory=lambda: {s: {} for s in Side})
-    waits: dict[Side, dict[int, np.ndarray]] = field(default_factory=lambda: {s: {} for s in Side})
     in_hand: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
     releasing: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
     put_down: dict[str, SE3] = field(default_factory=dict)
@@ -101,7 +97,6 @@ class AttemptState:
         return AttemptState(
             grounded={key: T for key, T in self.grounded.items() if key[1] in before[key[0]]},
             solved={s: {i: q for i, q in self.solved[s].items() if i in before[s]} for s in Side},
-            waits={s: {i: q for i, q in self.waits[s].items() if i in before[s]} for s in Side},
             in_hand={s: h for s, h in self.in_hand.items() if s in holding},
             spins={key: a for key, a in self.spins.items() if key[0] in holding},
         )

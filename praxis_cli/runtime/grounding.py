@@ -88,8 +88,7 @@ class KeyframeTargets:
                 why = self.solve(schedule, side, i, attempt, store=here is not None)
                 if why:
                     return None, why
-            out[side] = interpolate_targets(schedule, side, {**attempt.solved[side], **attempt.waits[side]},
-                                            start[side], k)
+            out[side] = interpolate_targets(schedule, side, attempt.solved[side], start[side], k)
             attempt.knot_ee[side] = self.kin.forward(out[side], str(side))
         return out, ""
 

@@ -88,7 +88,10 @@ class KeyframeTargets:
                 why = self.solve(schedule, side, i, attempt, store=here is not None)
                 if why:
                     return None, why
-            out[side] = interpolate_targets(schedule, side, attempt.solved[side], start[side], k)
+            out[side] = interpolate_targets(schedule, side, {**attempt.solved[side], **attempt.waits[side]},
+                                            start[side], k)
+            if here is None:
+                attempt.waited[side] |= {j for j, q in attempt.waits[side].items() if np.array_equal(q, out[side])}
             attempt.knot_ee[side] = self.kin.forward(out[side], str(side))
         return out, ""
 
@@ -101,7 +104,7 @@ class KeyframeTargets:
         if start is not None and start in attempt.solved[side]:
             attempt.solved[side][i] = attempt.solved[side][start]  # the hand opens where it began to
             return ""
-        warm = _previous(attempt.solved[side], i)
+        warm = _previous(attempt.solved[side], i, {j: attempt.waits[side][j] for j in attempt.waited[side]})
         q0 = warm if warm is not None else self.loop.state.arm[side]
         if anchor.object is None or anchor.T_object_ee is None:
             options = [_Option(kf.T_robot_ee.to_se3(), "", None)]
@@ -405,9 +408,13 @@ def _neighbours(schedule: Schedule, side: Side, k: int) -> list[int | None]:
     return [before[-1] if before else None, after[0] if after else None]
 
 
-def _previous(solved: dict[int, np.ndarray], i: int) -> np.ndarray | None:
+def _previous(solved: dict[int, np.ndarray], i: int, waited: dict[int, np.ndarray] | None = None) -> np.ndarray | None:
+    """The solution of the keyframe before ``i`` (its wait, where the arm was held there), or None."""
     earlier = [j for j in solved if j < i]
-    return solved[max(earlier)] if earlier else None
+    if not earlier:
+        return None
+    j = max(earlier)
+    return (waited or {}).get(j, solved[j])
 
 
 __all__ = ["AWAY_M", "HELD_SPINS_DEG", "HELD_TILT_SHARES", "OCCLUDER_M", "SPIN_TRIES_DEG", "KeyframeTargets"]

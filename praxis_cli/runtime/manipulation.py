@@ -195,10 +195,10 @@ class SkillRunner:
         pushed there); the straight approach starts ``APPROACH_M`` back along the palm normal of the mapped
         grasp anyway, so the hand goes there directly, or farther back along that line (``PREGRASP_BACKOFFS_M``)
         where the hand, its thumb shaped for the grasp, would be within ``TRANSIT_CLEARANCE_M`` of an object.
-        Kept when no such pose has an IK solution. The replacement is stored as the keyframe's solution, so
-        the arm waits there while the other arm's knots come first (``schedule.interpolate_targets``): held at
-        the demonstrated pre-grasp instead, a compiled Pour Water hand swept from the robot's pre-grasp back to
-        the person's, beside the bottle, and tipped it.
+        Kept when no such pose has an IK solution. The replacement is kept (``AttemptState.waits``), so the
+        arm waits there while the other arm's knots come first (``schedule.interpolate_targets``): held at the
+        demonstrated pre-grasp instead, a compiled Pour Water hand swept from the robot's pre-grasp back to the
+        person's, beside the bottle, and tipped it.
         """
         if not self.config.straight_approach:
             return
@@ -212,7 +212,7 @@ class SkillRunner:
             for T_pre in self._pregrasps(side, T_grasp, float(motors[side][1])):
                 path = self._clear_path(side, targets[side], [T_pre])  # on the line, tightly
                 if path is not None:
-                    targets[side] = attempt.solved[side][i] = path[-1]  # later knots wait here too
+                    targets[side] = attempt.waits[side][i] = path[-1]  # later knots wait here too
                     break
 
     def _pregrasps(self, side: Side, T_grasp: SE3, thumb_aux_units: float) -> list[SE3]:

@@ -222,3 +222,14 @@ def test_an_object_hidden_between_the_hands_is_where_the_other_hands_hold_puts_i
     assert T is not None and np.allclose(T.translation, (0.385, -0.1, 1.0))
     assert loop.log.events == ["cup not seen: where right's hold puts it"]
     assert t._object_pose(Side.LEFT, "cup", 6, 6, AttemptState(), False, schedule) is None
+
+
+def test_a_keyframe_after_a_wait_is_warm_started_from_where_the_arm_waited():
+    from praxis_cli.runtime.grounding import _previous
+
+    solved = {0: np.zeros(7), 2: np.full(7, 0.2), 5: np.full(7, 0.5)}
+    assert _previous(solved, 0) is None
+    assert np.array_equal(_previous(solved, 4), solved[2])  # the keyframe's own solution
+    waited = {2: np.full(7, 0.3)}  # held at the robot's pre-grasp over the other arm's knots
+    assert np.array_equal(_previous(solved, 4, waited), waited[2])
+    assert np.array_equal(_previous(solved, 6, waited), solved[5])

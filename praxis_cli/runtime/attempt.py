@@ -64,10 +64,8 @@ class AttemptState:
         grounded: (side, keyframe index) -> the object pose that keyframe was re-grounded on.
         solved: Side -> keyframe index -> its IK solution (7,) [rad].
         waits: Side -> keyframe index -> the robot's pre-grasp (7,) [rad] that replaced that keyframe's target
-            (``SkillRunner._use_robot_pregrasps``): the arm waits there until its approach.
-        waited: Side -> the keyframes of ``waits`` the arm was held at over another arm's knot: the next
-            keyframe's IK is warm-started from the wait, where the arm is (``grounding``); without such a knot
-            it is warm-started from the keyframe's own solution, as before the waits.
+            (``SkillRunner._use_robot_pregrasps``): the arm waits there until its approach (warm starts:
+            ``grounding._held_over``).
         in_hand: Side -> (object, measured ``T_ee_object``) of what that hand holds now (set after its closure).
         releasing: Side -> the last hold of a hand that opens on its way to the next knot: that knot's target
             keeps the object where the grasp holds it (the hand lets go in place, as demonstrated).
@@ -84,7 +82,6 @@ class AttemptState:
     grounded: dict[tuple[Side, int], SE3] = field(default_factory=dict)
     solved: dict[Side, dict[int, np.ndarray]] = field(default_factory=lambda: {s: {} for s in Side})
     waits: dict[Side, dict[int, np.ndarray]] = field(default_factory=lambda: {s: {} for s in Side})
-    waited: dict[Side, set[int]] = field(default_factory=lambda: {s: set() for s in Side})
     in_hand: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
     releasing: dict[Side, tuple[str, SE3]] = field(default_factory=dict)
     put_down: dict[str, SE3] = field(default_factory=dict)
@@ -105,7 +102,6 @@ class AttemptState:
             grounded={key: T for key, T in self.grounded.items() if key[1] in before[key[0]]},
             solved={s: {i: q for i, q in self.solved[s].items() if i in before[s]} for s in Side},
             waits={s: {i: q for i, q in self.waits[s].items() if i in before[s]} for s in Side},
-            waited={s: self.waited[s] & before[s] for s in Side},
             in_hand={s: h for s, h in self.in_hand.items() if s in holding},
             spins={key: a for key, a in self.spins.items() if key[0] in holding},
         )

@@ -90,8 +90,6 @@ class KeyframeTargets:
                     return None, why
             out[side] = interpolate_targets(schedule, side, {**attempt.solved[side], **attempt.waits[side]},
                                             start[side], k)
-            if here is None:
-                attempt.waited[side] |= {j for j, q in attempt.waits[side].items() if np.array_equal(q, out[side])}
             attempt.knot_ee[side] = self.kin.forward(out[side], str(side))
         return out, ""
 
@@ -104,7 +102,8 @@ class KeyframeTargets:
         if start is not None and start in attempt.solved[side]:
             attempt.solved[side][i] = attempt.solved[side][start]  # the hand opens where it began to
             return ""
-        warm = _previous(attempt.solved[side], i, {j: attempt.waits[side][j] for j in attempt.waited[side]})
+        waited = {j: q for j, q in attempt.waits[side].items() if _held_over(schedule, side, j)}
+        warm = _previous(attempt.solved[side], i, waited)
         q0 = warm if warm is not None else self.loop.state.arm[side]
         if anchor.object is None or anchor.T_object_ee is None:
             options = [_Option(kf.T_robot_ee.to_se3(), "", None)]
@@ -406,6 +405,20 @@ def _neighbours(schedule: Schedule, side: Side, k: int) -> list[int | None]:
     before = [i for i, tk in enumerate(times) if tk <= t]
     after = [i for i, tk in enumerate(times) if tk > t]
     return [before[-1] if before else None, after[0] if after else None]
+
+
+def _held_over(schedule: Schedule, side: Side, j: int) -> bool:
+    """Whether another arm's knot comes between ``side``'s keyframe ``j`` and its next: the arm waits over it.
+
+    Where it does, the approach from a robot pre-grasp (``AttemptState.waits``) starts its IK from the wait,
+    where the arm is; without one, from keyframe ``j``'s own solution, so the scripted skills' targets are as
+    before the waits (stored as the solution, the wait moved them and scripted Hand Over went 31 -> 29 of 33).
+    """
+    kfs = schedule.keyframes[side]
+    if j + 1 >= len(kfs):
+        return False
+    t0, t1 = kfs[j].t_s, kfs[j + 1].t_s
+    return any(t0 < knot.t_s < t1 and side not in knot.keyframes for knot in schedule.knots)
 
 
 def _previous(solved: dict[int, np.ndarray], i: int, waited: dict[int, np.ndarray] | None = None) -> np.ndarray | None:

@@ -19,14 +19,23 @@ def detection_rates(hands: Mapping[Side, Any], frame_count: int) -> dict[str, fl
     return {s.value: (float(np.count_nonzero(hands[s].detected)) / n if s in hands else 0.0) for s in Side}
 
 
-def usable_sides(perception: Perception, options: CompileOptions) -> list[Side]:
-    """Sides detected in at least ``min_detection_rate`` of the frames.
+def usable_sides(perception: Perception, options: CompileOptions,
+                 completed: Mapping[Side, np.ndarray] | None = None) -> list[Side]:
+    """Sides detected in at least ``min_detection_rate`` of the frames, frames completed from a held object included.
+
+    ``completed``: side -> the frames ``compile/held_hands.py`` filled.
 
     Raises:
         InvalidInputError: if no side is.
     """
     rates = detection_rates(perception.hands, perception.frame_count)
-    sides = [s for s in Side if rates[s.value] >= options.min_detection_rate and s in perception.hands]
+    usable = dict(rates)
+    for side, frames in (completed or {}).items():
+        if side in perception.hands:
+            seen = np.array(perception.hands[side].detected, dtype=bool)
+            seen[np.asarray(frames, dtype=int)] = True
+            usable[side.value] = float(np.count_nonzero(seen)) / max(perception.frame_count, 1)
+    sides = [s for s in Side if usable[s.value] >= options.min_detection_rate and s in perception.hands]
     if not sides:
         raise InvalidInputError(
             f"no hands found: detection rate left {100 * rates['left']:.1f}%, right {100 * rates['right']:.1f}% "

@@ -25,6 +25,7 @@ class CompileOptions:
         object_track_topic: Topic of a recorded object track (``praxis.ObjectTrackFrame``, docs/RECORDINGS.md)
             to use instead of ArUco on the colour images.
         strict: Any dropped keyframe is an error (exit 4).
+        held_hands: Complete hands hidden behind an object they hold from its track (compile/held_hands.py).
         seed: Seed of every random choice (IK restarts, the hand fit).
         min_detection_rate: A hand detected in fewer of the frames is treated as absent (0..1).
         max_depth_missing: Largest fraction of detected frames with no depth at the wrist (0..1).
@@ -46,6 +47,7 @@ class CompileOptions:
     hand_track_topic: str | None = None
     object_track_topic: str | None = None
     strict: bool = False
+    held_hands: bool = True
     seed: int = 0
     min_detection_rate: float = 0.2
     max_depth_missing: float = 0.5
@@ -70,6 +72,7 @@ class CompileOptions:
             "hand_model": self.hand_model.name if self.hand_model else None,
             "hand_track_topic": self.hand_track_topic,
             "strict": self.strict,
+            "held_hands": self.held_hands,
             "seed": self.seed,
             "min_detection_rate": self.min_detection_rate,
             "max_depth_missing": self.max_depth_missing,

@@ -7,17 +7,19 @@ verification and repair. I/O is only here (opening the recording) and in :func:`
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 from praxis_cli import __version__
-from praxis_cli.compile import assemble, checks
+from praxis_cli.compile import assemble, checks, held_hands
 from praxis_cli.compile import objects as obj
 from praxis_cli.compile.options import CompileOptions
-from praxis_cli.compile.perceive import Perception, ProgressFn, perceive
+from praxis_cli.compile.perceive import Perception, ProgressFn, perceive, working_sides
 from praxis_cli.compile.repair import VerifiedSkill, verify_and_repair
 from praxis_cli.errors import VerificationError
 from praxis_cli.geometry import SE3
@@ -70,6 +72,16 @@ def _camera(perception: Perception) -> Camera:
         T_robot_camera=Pose.from_se3(SE3.from_matrix(perception.T_robot_camera)))
 
 
+def _with_held_hands(task: Any, perception: Perception,
+                      options: CompileOptions) -> tuple[Perception, tuple[held_hands.HeldHand, ...]]:
+    """``perception`` with hands hidden behind what they hold completed (``options.held_hands``)."""
+    if not options.held_hands:
+        return perception, ()
+    hands, held = held_hands.complete_held_hands(perception.hands, perception.objects, task, working_sides(task),
+                                                 perception.T_robot_camera)
+    return dataclasses.replace(perception, hands=MappingProxyType(hands)), held
+
+
 def compile_perception(task: Any, perception: Perception, options: CompileOptions,
                        provenance: Provenance) -> tuple[SkillV1, dict[str, Any]]:
     """The geometry of compile: checks, robot frame, keyframes, steps, objects; returns a draft skill.
@@ -78,7 +90,8 @@ def compile_perception(task: Any, perception: Perception, options: CompileOption
         InvalidInputError: no hands, missing markers, missing wrist depth, inconsistent handedness.
     """
     checks.check_markers(task, perception)
-    sides = checks.usable_sides(perception, options)
+    perception, held = _with_held_hands(task, perception, options)
+    sides = checks.usable_sides(perception, options, {h.side: h.completed for h in held})
     depth_missing = checks.check_wrist_depth(perception, sides, options)
     trajs = {s.value: assemble.arm_trajectory(perception.hands[s], perception.T_robot_camera, options) for s in sides}
     checks.check_handedness({k: t.T_robot_ee for k, t in trajs.items()}, options)
@@ -94,7 +107,7 @@ def compile_perception(task: Any, perception: Perception, options: CompileOption
     skill = SkillV1(task=task.name, steps=[Step(name=s.name, arm=s.arm) for s in task.steps],
                     provenance=provenance, robot=Robot(model=ROBOT_MODEL_ID, hand_limits=options.hand_limits.value),
                     camera=_camera(perception), objects=_skill_objects(task), arms=Arms(**keyframes))
-    data = {"arms": arms, "step_starts_s": starts, "depth_missing": depth_missing,
+    data = {"arms": arms, "step_starts_s": starts, "depth_missing": depth_missing, "held_hands": held,
             "detection_rates": checks.detection_rates(perception.hands, perception.frame_count)}
     return skill, data
 

@@ -15,10 +15,10 @@ ARM_SIDES = {"L": ("left",), "R": ("right",), "both": ("left", "right")}
 # Arms the default compile cannot see in a sample demo (docs/COMPILE.md, "Sample skills"): MediaPipe finds
 # the hand in too few frames (below CompileOptions.min_detection_rate), so the arm is left out. None from the
 # lens blur and the turned grasps of session 2 (three arms were missing before) to session 7's tall Hand Over cup.
-KNOWN_MISSING_ARMS: dict[tuple[str, str], str] = {
-    ("hand_over", "right"): "the upright palm wrapping the tall cup is seen edge-on: found in 11% of the frames, "
-                            "none during the pick (rolled 20-30 deg: 8-15%)",
-}
+KNOWN_MISSING_ARMS: dict[tuple[str, str], str] = {}
+"""(task, side) -> why the committed skill has no keyframes for an arm its task uses. Hand Over's right hand,
+wrapping the tall cup from behind, was found in 11% of the frames; it is completed from the cup's track
+(compile/held_hands.py)."""
 REGENERATED = "pour_water"  # the fastest sample to compile
 
 

@@ -76,7 +76,7 @@ class ObjectObservations:
         near = np.nonzero(np.abs(frames - frame) <= window)[0]
         if len(near) == 0:
             near = np.array([int(np.argmin(np.abs(frames - frame)))])
-        return _filtered(self.T_camera_object[name][near])
+        return mean_pose(self.T_camera_object[name][near])
 
     def pose_over(self, name: str, first: int, last: int) -> np.ndarray | None:
         """Filtered ``T_camera_object`` (4, 4) over the frames ``first..last`` (an object at rest there).
@@ -87,10 +87,10 @@ class ObjectObservations:
         if frames is None:
             return None
         inside = np.nonzero((frames >= first) & (frames <= last))[0]
-        return _filtered(self.T_camera_object[name][inside]) if len(inside) else None
+        return mean_pose(self.T_camera_object[name][inside]) if len(inside) else None
 
 
-def _filtered(poses: np.ndarray) -> np.ndarray:
+def mean_pose(poses: np.ndarray) -> np.ndarray:
     """(4, 4): the median position and chordal-mean rotation of (M, 4, 4) poses."""
     out = np.eye(4)
     out[:3, :3] = _mean_rotation(poses[:, :3, :3])

@@ -56,6 +56,8 @@ def compile_cmd(
         str | None, typer.Option("--object-track-topic", help="Recorded object track (instead of ArUco).")
     ] = None,
     strict: Annotated[bool, typer.Option("--strict", help="Any dropped keyframe is an error (exit 4).")] = False,
+    no_held_hands: Annotated[bool, typer.Option(
+        "--no-held-hands", help="Do not complete hands hidden behind what they hold from the object's track.")] = False,
     seed: Annotated[int, typer.Option("--seed", help="Seed of every random choice.")] = 0,
     json_output: Annotated[bool, typer.Option("--json", help="Print a JSON summary on stdout.")] = False,
 ) -> None:
@@ -69,7 +71,7 @@ def compile_cmd(
 
     options = CompileOptions(task=task, extrinsic_file=extrinsic, intrinsics_file=intrinsics, hand_model=hand_model,
                              hand_track_topic=hand_track_topic, object_track_topic=object_track_topic,
-                             strict=strict, seed=seed)
+                             strict=strict, held_hands=not no_held_hands, seed=seed)
     with _progress(sys.stderr.isatty()) as progress:
         result = compile_demo(demo, options, progress=progress)
     write_outputs(result, out, report_dir)

@@ -73,6 +73,8 @@ HANDOFF_S = 0.3
 near and closed): it lets go once the taker has closed (the Hand Over sample: 0.3 s)."""
 MIN_SIGHTINGS = 5
 """Holding frames of a side that give its grasp from the sightings."""
+WRAP_ROLL_DEG = 0.0
+"""Roll of the prior wrap's palm about the fingers [deg] (0: upright; ``tasks.grasps.side_grasp``)."""
 WRAP_HEIGHT = 0.4
 """The prior wrap's palm centre height as a fraction of the object's height (below the middle, where a cup
 or a bottle is widest)."""
@@ -209,7 +211,7 @@ def wrap_prior(side: Side, T_robot_object: np.ndarray, bounds: ObjectBounds) -> 
     aligned[:3, :3] = np.stack([x, np.cross(z, x), z], axis=1)
     aligned[:3, 3] = T_robot_object[:3, 3]
     height = bounds.z_min_m + WRAP_HEIGHT * (bounds.z_max_m - bounds.z_min_m)
-    T_robot_wrist = aligned @ side_grasp(side, bounds.radius_m, height, roll_deg=0.0).as_matrix()
+    T_robot_wrist = aligned @ side_grasp(side, bounds.radius_m, height, roll_deg=WRAP_ROLL_DEG).as_matrix()
     return se3_batch.inverse(T_robot_object) @ T_robot_wrist
 
 

@@ -154,3 +154,23 @@ def test_the_prior_wrap_faces_the_axis_from_the_hands_own_side(yaw, x, y, tilt, 
     assert T_rw[:3, 2] @ axis == pytest.approx(0.0, abs=1e-6)  # upright palm
     assert np.sign(radial[1]) == (1.0 if side is Side.LEFT else -1.0)  # from the hand's own side
     assert T_rw[0, 0] > 0.9  # fingers forward
+
+
+def test_the_cli_switch_turns_completion_off(monkeypatch, tmp_path):
+    import praxis_cli.compile
+    from praxis_cli.cli.app import main
+    from praxis_cli.errors import VerificationError
+
+    seen = []
+
+    def fake_compile(path, options, estimator=None, progress=None):
+        seen.append(options.held_hands)
+        raise VerificationError("stop here")
+
+    monkeypatch.setattr(praxis_cli.compile, "compile_demo", fake_compile)
+    (tmp_path / "d.mcap").write_bytes(b"")
+    for extra in ([], ["--no-held-hands"]):
+        code = main(["compile", str(tmp_path / "d.mcap"), "--task", "hand_over", "--out", str(tmp_path / "s.json"),
+                     *extra])
+        assert code == 4
+    assert seen == [True, False]

@@ -156,11 +156,27 @@ def _full_configuration(t: float, kin: ArmKinematics, solved: dict[str, list[_So
     return q_full
 
 
-def _collision_reason(report, options: CheckOptions) -> str | None:
-    if not report.collision_free:
-        pairs = ", ".join(f"{a}/{b}" for a, b in report.colliding_pairs)
+_LEG_LINKS = ("hip", "knee", "ankle")
+
+
+def moves_with_arm(link: str, side: str) -> bool:
+    """Whether a link is on ``side``'s arm or hand (shoulder to fingertips; not the legs, which stand still)."""
+    return link.startswith(f"{side}_") and not any(part in link for part in _LEG_LINKS)
+
+
+def _collision_reason(report, options: CheckOptions, side: str | None = None) -> str | None:
+    """Why a configuration fails the collision check, or None; with ``side``, only pairs involving that arm.
+
+    A keyframe of one arm is not failed by the other arm alone touching the body: that arm's own keyframes
+    (or the path between them) carry that failure.
+    """
+    colliding = [(a, b) for a, b in report.colliding_pairs
+                 if side is None or moves_with_arm(a, side) or moves_with_arm(b, side)]
+    if colliding:
+        pairs = ", ".join(f"{a}/{b}" for a, b in colliding)
         return f"self-collision between {pairs} (clearance {report.min_clearance_m * 1e3:.1f} mm)"
-    if report.min_clearance_m < options.min_clearance_m:
+    involved = side is None or any(moves_with_arm(link, side) for link in report.closest_pair)
+    if report.collision_free and report.min_clearance_m < options.min_clearance_m and involved:
         a, b = report.closest_pair
         return (
             f"clearance {report.min_clearance_m * 1e3:.1f} mm between {a}/{b}, "
@@ -226,7 +242,7 @@ def _keyframe_result(
     kin, checker, solved, options, side, k, kf, result, arm_reasons, hand_reasons
 ) -> KeyframeResult:
     report = checker.check(_full_configuration(kf.t_s, kin, solved))
-    collision = _collision_reason(report, options)
+    collision = _collision_reason(report, options, side)
     reasons = arm_reasons + hand_reasons + ([collision] if collision else [])
     limits_ok = kin.within_limits(result.q, side) and not any(
         "limit" in r for r in arm_reasons + hand_reasons

@@ -118,6 +118,23 @@ def test_self_colliding_pose_is_rejected(skill, kin, checker) -> None:
     assert any(f.startswith("path ") for f in report.failures), "the path into the collision collides too"
 
 
+def test_one_arm_touching_the_body_does_not_fail_the_other_arms_keyframes(skill, kin, checker) -> None:
+    q = _colliding_configuration(kin, checker)
+    bad = _replace_keyframe(
+        skill,
+        "right",
+        5,
+        T_robot_ee=Pose.from_se3(kin.forward(q, "right")),
+        ik=IKSolution(joint_names=list(kin.joint_names("right")), positions_rad=list(q)),
+    )
+    report = check_skill(bad, kin=kin, checker=checker)
+    t = bad.arms.right[5].t_s
+    left_then = [r for r in report.keyframes if r.side == "left" and abs(r.t_s - t) < 1e-9]
+    assert left_then, "the built skill has a left keyframe at the same instant"
+    assert all(r.collision_free for r in left_then), [r.reasons for r in left_then]
+    assert not check_skill(skill, kin=kin, checker=checker).failures
+
+
 def test_motor_command_inconsistent_with_the_hand_angles_is_rejected(skill, kin, checker) -> None:
     motors = list(skill.arms.left[1].motor_commands)
     motors[2] = min(1000, motors[2] + 200)

@@ -23,11 +23,11 @@ for, the hidden hand's wrist is ``T_camera_object(t) @ T_object_wrist``:
    the hand's own side, palm upright and facing the axis, at ``WRAP_HEIGHT`` of the object's height, fingers
    along the robot's x (``tasks.grasps.side_grasp`` at roll 0: the wrap the Revo2 runs,
    ``runtime/grasp_mapping.py``); no model for other shapes (the run is left as it is).
-5. Its frames (:func:`completed_track`): through the run, the grasp carried by the object with the fingers in
-   the power wrap (``tasks.presets.POWER``); before it, where the side is not seen, a reach over ``REACH_S``
-   from the pre-grasp (``tasks.choreography.back_off``) and a closure over ``CLOSE_S`` at the grasp; after
-   it, an opening over ``CLOSE_S`` and a withdrawal along the fingers over ``REACH_S``. Completed frames are
-   valid, not detected, at confidence ``COMPLETED_CONFIDENCE``.
+5. Its frames (:func:`completed_frames`): through the run, the grasp carried by the object with the fingers
+   in the power wrap (``tasks.presets.POWER``); before it, where the side is not seen, a reach over ``REACH_S``
+   from the pre-grasp (``tasks.choreography.back_off``) in ``REACH_SHAPE`` and a closure over ``CLOSE_S`` at
+   the grasp; after it, an opening over ``OPEN_S`` and a withdrawal along the fingers over ``WITHDRAW_S``.
+   Completed frames are valid, not detected, at confidence ``COMPLETED_CONFIDENCE``.
 
 The synthetic sample demos are made with the same preset closure and similar wraps (``tasks/``), so figures on
 them flatter the completed fingers; the wrist is measured against the ground truth (docs/COMPILE.md).
@@ -47,7 +47,7 @@ from praxis_cli.perception.hands.skeleton import REFERENCE_BONES_M, landmarks_in
 from praxis_cli.perception.hands.track import HandTrack
 from praxis_cli.perception.objects import ObjectObservations
 from praxis_cli.perception.objects.tracker import mean_pose
-from praxis_cli.tasks import OPEN, POWER
+from praxis_cli.tasks import OPEN, POWER, PREGRASP
 from praxis_cli.tasks.bounds import ObjectBounds, object_bounds, outside_distance
 from praxis_cli.tasks.choreography import back_off, slid_back
 from praxis_cli.tasks.grasps import side_grasp
@@ -78,15 +78,24 @@ WRAP_ROLL_DEG = 0.0
 WRAP_HEIGHT = 0.4
 """The prior wrap's palm centre height as a fraction of the object's height (below the middle, where a cup
 or a bottle is widest)."""
-REACH_S = 0.5
-"""Duration of the completed reach from the pre-grasp and of the withdrawal [s]."""
-CLOSE_S = 0.3
-"""Duration of the completed closure and opening [s]."""
+REACH_S = 0.8
+"""Duration of the completed reach from the pre-grasp [s] (the tasks' scripted reach into a grasp, 0.8 s)."""
+WITHDRAW_S = 0.5
+"""Duration of the completed withdrawal [s]."""
+CLOSE_S = 0.5
+"""Duration of the completed closure [s] (``tasks.choreography.GRASP_S``)."""
+OPEN_S = 0.3
+"""Duration of the completed opening [s]."""
 PREGRASP_M = (0.10, 0.04)
 """The completed pre-grasp: back along the palm normal and up [m] (``back_off``)."""
 WITHDRAW_M = (0.08, 0.03)
 """The completed withdrawal: back along the fingers and up [m] (``slid_back``): a hand backing off along its
 palm normal pulls a wrapped cup with it."""
+REACH_SHAPE = PREGRASP
+"""The hand's shape through the completed reach and at the start of the closure (11 angles [deg]): fingers
+slightly curled, the thumb half turned. Measured over 10 random Hand Over layouts (MediaPipe sample, right hand
+completed): an open hand arriving at the grasp with a 0.5 s reach and a 0.3 s closure knocked the cup over in
+the closing hand in 10 of 10 (its reach kept by the verification); this reach brought it to the left hand in 10."""
 COMPLETED_CONFIDENCE = 0.3
 """Confidence of a completed frame (as a bridged one)."""
 _PROXIMAL = [3, 5, 7, 9]  # index..pinky proximal flexion in the 11 angles (docs/CONVENTIONS.md)
@@ -277,17 +286,18 @@ def completed_frames(run: np.ndarray, T_camera_object: np.ndarray, T_object_wris
         T_robot_camera: (4, 4) the camera in the robot frame.
         dt_s: Frame period [s].
     """
-    n_close, n_reach = max(int(round(CLOSE_S / dt_s)), 1), max(int(round(REACH_S / dt_s)), 1)
+    n_close, n_open = max(int(round(CLOSE_S / dt_s)), 1), max(int(round(OPEN_S / dt_s)), 1)
+    n_reach, n_withdraw = int(round(REACH_S / dt_s)), int(round(WITHDRAW_S / dt_s))
     held = T_camera_object @ T_object_wrist
     pre = _in_robot(held[0], T_robot_camera, lambda T: back_off(T, *PREGRASP_M))
     away = _in_robot(held[-1], T_robot_camera, lambda T: slid_back(T, *WITHDRAW_M))
-    reach = _segment(pre, held[0], np.arange(n_reach) / n_reach)
-    withdraw = _segment(held[-1], away, np.arange(1, n_reach + 1) / n_reach)
-    poses = np.concatenate([reach, np.repeat(held[:1], n_close, 0), held, np.repeat(held[-1:], n_close, 0),
+    reach = _segment(pre, held[0], np.arange(n_reach) / max(n_reach, 1))
+    withdraw = _segment(held[-1], away, np.arange(1, n_withdraw + 1) / max(n_withdraw, 1))
+    poses = np.concatenate([reach, np.repeat(held[:1], n_close, 0), held, np.repeat(held[-1:], n_open, 0),
                             withdraw])
-    angles = np.concatenate([np.tile(OPEN, (n_reach, 1)), _lerp(OPEN, POWER, n_close),
-                             np.tile(POWER, (len(run), 1)), _lerp(POWER, OPEN, n_close),
-                             np.tile(OPEN, (n_reach, 1))])
+    angles = np.concatenate([np.tile(REACH_SHAPE, (n_reach, 1)), _lerp(REACH_SHAPE, POWER, n_close),
+                             np.tile(POWER, (len(run), 1)), _lerp(POWER, OPEN, n_open),
+                             np.tile(OPEN, (n_withdraw, 1))])
     first = int(run[0]) - n_close - n_reach
     return np.arange(first, first + len(poses)), poses, angles
 

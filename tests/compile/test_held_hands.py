@@ -9,10 +9,10 @@ from praxis_cli.compile import held_hands as hh
 from praxis_cli.geometry import SE3, SO3, Side
 from praxis_cli.perception.hands.track import HandTrack
 from praxis_cli.perception.objects import ObjectObservations
-from praxis_cli.tasks import OPEN, POWER, get_task
+from praxis_cli.tasks import OPEN, POWER, PREGRASP, get_task
 from praxis_cli.tasks.bounds import ObjectBounds, object_bounds
 
-N, DT = 90, 1.0 / 15.0
+N, DT = 110, 1.0 / 15.0
 T_RC = SE3.from_rpy_xyz((-2.2, 0.0, -1.57), (0.08, 0.0, 0.45)).as_matrix()  # a camera looking down and forward
 CUP = object_bounds(get_task("hand_over"))["cup"]
 
@@ -24,8 +24,8 @@ def _track(side: Side, valid: np.ndarray, T_camera_wrist: np.ndarray, angles: np
 
 
 def _cup_path(frames: np.ndarray) -> np.ndarray:
-    """(M, 4, 4) camera-frame cup poses: at rest until frame 20, lifted and carried to frame 60, then at rest."""
-    s = np.clip((frames - 20) / 40.0, 0.0, 1.0)
+    """(M, 4, 4) camera-frame cup poses: at rest until frame 40, lifted and carried to frame 80, then at rest."""
+    s = np.clip((frames - 40) / 40.0, 0.0, 1.0)
     out = []
     for u in s:
         T_robot = SE3.from_rpy_xyz((0.0, 0.0, 0.3), (0.40, -0.16 + 0.2 * u, -0.05 + 0.1 * np.sin(np.pi * u)))
@@ -56,7 +56,7 @@ def test_a_carry_spans_the_objects_motion_widened_by_the_grasp_time():
     _, obs = _scene()
     first, last = hh.carry_span(obs, "cup", T_RC, np.arange(N) * DT)
     pad = round(hh.GRASP_S / DT)
-    assert 20 - pad <= first <= 24 - pad and 56 + pad <= last <= 60 + pad
+    assert 40 - pad <= first <= 44 - pad and 76 + pad <= last <= 80 + pad
 
 
 def test_a_carry_no_seen_hand_accounts_for_is_completed_on_the_unseen_side():
@@ -72,12 +72,13 @@ def test_a_carry_no_seen_hand_accounts_for_is_completed_on_the_unseen_side():
         np.testing.assert_allclose(rel @ right.T_camera_wrist[f], held[0].T_object_wrist, atol=1e-9)
     np.testing.assert_allclose(right.angles_deg[a:b + 1], np.tile(POWER, (b - a + 1, 1)))
     before = held[0].completed[0]
-    np.testing.assert_allclose(right.angles_deg[before], OPEN)  # the reach arrives open ...
+    np.testing.assert_allclose(right.angles_deg[before], PREGRASP)  # the reach comes pre-shaped ...
     pre = T_RC @ right.T_camera_wrist[before]
     grasp = T_RC @ right.T_camera_wrist[a]
     back = (pre[:3, 3] - grasp[:3, 3]) @ grasp[:3, 2]  # ... from behind the palm
     assert back == pytest.approx(-hh.PREGRASP_M[0], abs=1e-6)
     assert not right.valid[: before].any() and not right.valid[held[0].completed[-1] + 1 :].any()
+    np.testing.assert_allclose(right.angles_deg[held[0].completed[-1]], OPEN)  # and withdraws open
 
 
 def test_a_hand_seen_holding_is_left_as_it_is():
@@ -89,12 +90,12 @@ def test_a_hand_seen_holding_is_left_as_it_is():
 def test_a_hand_lost_inside_its_own_hold_is_completed_from_its_own_sightings():
     hands, obs = _scene(right_seen_holding=True)
     lost = np.array(hands[Side.RIGHT].valid)
-    lost[30:50] = False  # 1.3 s behind the cup, seen holding before and after
+    lost[50:70] = False  # 1.3 s behind the cup, seen holding before and after
     seen = hands[Side.RIGHT]
     hands[Side.RIGHT] = _track(Side.RIGHT, lost, np.array(seen.T_camera_wrist), np.tile(POWER, (N, 1)))
     tracks, held = hh.complete_held_hands(hands, obs, get_task("hand_over"), (Side.LEFT, Side.RIGHT), T_RC)
-    assert [(h.side, h.frames, h.source) for h in held] == [(Side.RIGHT, (30, 49), "sightings")]
-    np.testing.assert_allclose(tracks[Side.RIGHT].T_camera_wrist[30:50], np.asarray(seen.T_camera_wrist)[30:50],
+    assert [(h.side, h.frames, h.source) for h in held] == [(Side.RIGHT, (50, 69), "sightings")]
+    np.testing.assert_allclose(tracks[Side.RIGHT].T_camera_wrist[50:70], np.asarray(seen.T_camera_wrist)[50:70],
                                atol=1e-3)  # the cup between its sightings (every other frame) is interpolated
     assert tracks[Side.LEFT] is hands[Side.LEFT]
 
@@ -102,7 +103,7 @@ def test_a_hand_lost_inside_its_own_hold_is_completed_from_its_own_sightings():
 def test_a_frame_or_two_lost_inside_a_hold_is_bridged_not_completed():
     hands, obs = _scene(right_seen_holding=True)
     lost = np.array(hands[Side.RIGHT].valid)
-    lost[40:44] = False
+    lost[60:64] = False
     hands[Side.RIGHT] = _track(Side.RIGHT, lost, np.array(hands[Side.RIGHT].T_camera_wrist), np.tile(POWER, (N, 1)))
     assert hh.complete_held_hands(hands, obs, get_task("hand_over"), (Side.LEFT, Side.RIGHT), T_RC)[1] == ()
 

@@ -21,7 +21,7 @@ import numpy as np
 from praxis_cli.geometry import SE3, SO3, Side
 from praxis_cli.runtime.approach import SAME_POSE_M, is_grasp_approach
 from praxis_cli.runtime.clearance import HAND_POINT_RADIUS_M, HAND_POINTS_EE, PALM_CENTRE_EE, ObjectBounds
-from praxis_cli.runtime.regrounding import is_closed
+from praxis_cli.runtime.regrounding import closed_sum, is_closed
 from praxis_cli.runtime.schedule import CLOSED_SUM, OPENING_UNITS, Schedule
 from praxis_cli.schema import Keyframe
 
@@ -56,7 +56,7 @@ def grasp_span(keyframes: list[Keyframe], i: int) -> tuple[int, int] | None:
         if is_grasp_approach(keyframes, j):
             closing = _closing(keyframes, j, i)
             return None if closing is None else (j, closing)
-        if j < i and is_closed(keyframes[j]):
+        if j < i and is_closed(keyframes[j], closed_sum(keyframes)):
             return None
     return None
 
@@ -86,31 +86,53 @@ def mapped_target(T_demo: SE3, keyframes: list[Keyframe], i: int, shift_m: float
 
 
 UNROLL_STEPS_DEG = tuple(d for a in range(5, 65, 5) for d in (a, -a))
-"""Rolls about the fingers' direction tried, in order, by :func:`unrolled` [deg]."""
+"""Rolls about the fingers' direction tried, in order, by :func:`unrolled` where the upright palm collides [deg]."""
 
 
 def unrolled(T_robot_ee: SE3, T_robot_object: SE3, bounds: ObjectBounds) -> SE3:
-    """A wrap of a round object rolled about the fingers' direction until the open hand clears the object.
+    """A wrap of a round object rolled about the fingers' direction to an upright palm, if the open hand collides.
 
     A person's palm tilted over a cylinder (45 deg, the back of the hand toward the head camera) fits; the flat
     8.6 x 7.8 cm Revo2 palm tilted the same way cuts into a tall cylinder above the grasp with its inner edge
     (Pour Water's 20 cm bottle was pushed over on the way in) while it clears a short cup. The pose turns
-    about the line along its own x through the object's axis (the palm keeps its distance from the axis) by
-    the smallest of ``UNROLL_STEPS_DEG`` at which the open hand's points clear the object's cylinder and stay
-    above its base; unchanged when it already does or none does.
+    about the line along its own x through the object's axis (the palm keeps its distance from the axis) to
+    the palm normal square to the axis (:func:`upright_roll`), where the Revo2's wrap holds a cylinder; the
+    smallest of ``UNROLL_STEPS_DEG`` that clears where the upright palm does not; unchanged when the open hand
+    already clears or no roll does. (The smallest clearing roll alone was the upright one for the scripted
+    and the recorded-track wraps, 45 and 60 deg; on Hand Over's MediaPipe left grasp, 6 deg off theirs, it
+    was 20 deg, and the Revo2 fingers closed over the rim and lost the cup.)
     """
     if _open_hand_clear(T_robot_ee, T_robot_object, bounds):
         return T_robot_ee
-    x = T_robot_ee.rotation.as_matrix()[:, 0]
+    upright = upright_roll(T_robot_ee, T_robot_object)
+    rolls = ([] if upright is None else [upright]) + [np.deg2rad(d) for d in UNROLL_STEPS_DEG]
     axis_point = _axis_point(T_robot_ee, T_robot_object)
-    for deg in UNROLL_STEPS_DEG:
-        turn = SO3.exp(np.deg2rad(deg) * x)
-        R = turn.as_matrix()
-        T = SE3.from_rotation_translation(turn @ T_robot_ee.rotation,
-                                          axis_point + R @ (T_robot_ee.translation - axis_point))
+    for angle in rolls:
+        T = _rolled(T_robot_ee, angle, axis_point)
         if _open_hand_clear(T, T_robot_object, bounds):
             return T
     return T_robot_ee
+
+
+def upright_roll(T_robot_ee: SE3, T_robot_object: SE3) -> float | None:
+    """The smallest roll about the EE x [rad] that puts the palm normal square to the object's z axis.
+
+    None when the fingers point along the axis (a grasp from above: no roll makes the palm upright).
+    """
+    R, a = T_robot_ee.rotation.as_matrix(), T_robot_object.rotation.as_matrix()[:, 2]
+    za, ya = float(R[:, 2] @ a), float(R[:, 1] @ a)
+    if za * za + ya * ya < 1e-6:
+        return None
+    angle = float(np.arctan2(za, ya))  # z(t) = cos t z - sin t y; z(t) . a = 0 at tan t = za / ya
+    return min((angle, angle - np.pi, angle + np.pi), key=abs)
+
+
+def _rolled(T_robot_ee: SE3, angle: float, axis_point: np.ndarray) -> SE3:
+    """``T_robot_ee`` turned by ``angle`` [rad] about its own x through ``axis_point`` (robot frame) [m]."""
+    turn = SO3.exp(angle * T_robot_ee.rotation.as_matrix()[:, 0])
+    R = turn.as_matrix()
+    return SE3.from_rotation_translation(turn @ T_robot_ee.rotation,
+                                         axis_point + R @ (T_robot_ee.translation - axis_point))
 
 
 def _axis_point(T_robot_ee: SE3, T_robot_object: SE3) -> np.ndarray:
@@ -145,7 +167,8 @@ THUMB_OPPOSITION_UNITS = 1000
 """ThumbAux (motor 1) command of a grasping hand: the Revo2 thumb fully rotated into opposition [units]."""
 
 
-def grasp_feedforward(motors: np.ndarray, in_grasp: bool, thumb_hold: float | None = None) -> np.ndarray:
+def grasp_feedforward(motors: np.ndarray, in_grasp: bool, thumb_hold: float | None = None,
+                      closed_units: float = CLOSED_SUM) -> np.ndarray:
     """The demonstrated motor command (6,), with the Revo2 thumb in opposition and its fingers open for a grasp.
 
     A human thumb's carpometacarpal rotation of a power or pinch grasp (30-60 deg) retargets to a third to two
@@ -157,11 +180,12 @@ def grasp_feedforward(motors: np.ndarray, in_grasp: bool, thumb_hold: float | No
     open hand is the Revo2's pre-grasp, fingers straight and thumb opposed (a human pre-grasp curl of 15-30 deg
     puts the Revo2 fingertips into the far side of a cup it approaches; the closure then comes from the
     demonstrated command and the contact stops of the tactile regulator); a closed hand (motor sum >=
-    ``CLOSED_SUM``) keeps the opposition everywhere; otherwise the demonstrated value stands. At the knot that
+    ``closed_units``, ``Schedule.closed_units``) keeps the opposition everywhere; otherwise the demonstrated
+    value stands. At the knot that
     opens a hand the thumb holds the rotation it has (``thumb_hold``, measured; see :func:`releasing`).
     """
     out = np.array(motors, dtype=float)
-    closed = out.sum() >= CLOSED_SUM
+    closed = out.sum() >= closed_units
     if in_grasp and not closed:
         out[[0, 2, 3, 4, 5]] = 0.0
     if in_grasp or closed:
@@ -180,8 +204,8 @@ def releasing(schedule: Schedule, side: Side, k: int) -> bool:
     as the grip loosened and flung the bottle 7 cm. It turns to the demonstrated value on the way to the next
     knot, as the hand backs off.
     """
-    return (k > 0 and float(schedule.motors(side, k - 1).sum()) >= CLOSED_SUM
-            and float(schedule.motors(side, k).sum()) < CLOSED_SUM)
+    closed = schedule.closed_units[side]
+    return k > 0 and float(schedule.motors(side, k - 1).sum()) >= closed > float(schedule.motors(side, k).sum())
 
 
 def in_grasp(schedule: Schedule, side: Side, k: int) -> bool:
@@ -212,10 +236,10 @@ def opening_start(keyframes: list[Keyframe], i: int) -> int | None:
 
     A person's hand opens over several frames: a compiled release has partly open keyframes (motor sum 3889 ->
     2731 -> 1782 at the Hand Over tray) before the open one. Keyframe ``i`` is one of them when it is still
-    closed (``CLOSED_SUM``), every keyframe back to the start is more open than the one before it by more than
-    ``OPENING_UNITS``, and all lie within ``SAME_POSE_M`` of it; the start is the closed keyframe before them.
+    closed (``regrounding.closed_sum``), every keyframe back to the start is more open than the one before it by
+    more than ``OPENING_UNITS``, and all lie within ``SAME_POSE_M`` of it; the start is the closed keyframe before them.
     """
-    if i == 0 or not is_closed(keyframes[i]):
+    if i == 0 or not is_closed(keyframes[i], closed_sum(keyframes)):
         return None
     j = i
     while j > 0 and _distance(keyframes[j - 1], keyframes[i]) <= SAME_POSE_M and (
@@ -225,10 +249,11 @@ def opening_start(keyframes: list[Keyframe], i: int) -> int | None:
 
 
 def _closing(keyframes: list[Keyframe], start: int, i: int) -> int | None:
+    closed = closed_sum(keyframes)
     for k in range(start + 1, len(keyframes)):
         if _distance(keyframes[k], keyframes[start]) > SAME_POSE_M:
             return None
-        if is_closed(keyframes[k]):
+        if is_closed(keyframes[k], closed):
             return k if k >= i else None
     return None
 
@@ -239,6 +264,7 @@ def _distance(a: Keyframe, b: Keyframe) -> float:
 
 __all__ = [
     "THUMB_OPPOSITION_UNITS",
+    "UNROLL_STEPS_DEG",
     "WRAP_FINGER_RATIO",
     "WRAP_MIN_FINGER_UNITS",
     "WRAP_MIN_THUMB_AUX_UNITS",
@@ -252,4 +278,5 @@ __all__ = [
     "opening_start",
     "releasing",
     "unrolled",
+    "upright_roll",
 ]

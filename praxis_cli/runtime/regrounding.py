@@ -22,7 +22,11 @@ from praxis_cli.geometry import SE3, Side, mirror_sagittal
 from praxis_cli.schema import Keyframe, Pose, Skill
 
 CLOSED_SUM = 1500
-"""A hand whose six motor commands sum to at least this is closed (holding) [units]."""
+"""A hand whose six motor commands sum to less than this is open, whatever its arm's holds [units]."""
+CLOSED_FRACTION = 0.5
+"""... and closed from this fraction of the arm's hold closure (:func:`closed_sum`) up."""
+HOLD_PERCENTILE = 75.0
+"""The arm's hold closure: this percentile of its keyframes' motor sums [%]."""
 MOVED_M = 0.01
 """An object displaced by more than this between consecutive keyframes is being carried [m]."""
 MOVED_RAD = np.deg2rad(5.0)
@@ -88,6 +92,7 @@ def _moved(a: SE3, b: SE3) -> bool:
 def anchors(keyframes: list[Keyframe]) -> list[Anchor]:
     """The re-grounding anchor of every keyframe of one arm (see the module docstring)."""
     out: list[Anchor] = []
+    closed = closed_sum(keyframes)
     for k, kf in enumerate(keyframes):
         name = kf.reference_object
         if name is None or kf.T_object_ee is None:
@@ -98,7 +103,7 @@ def anchors(keyframes: list[Keyframe]) -> list[Anchor]:
             here, before = _object_pose(keyframes[j], name), _object_pose(keyframes[j - 1], name)
             if here is None or before is None:
                 break
-            if not _moved(here, before) and not _held_still(keyframes, j, name):
+            if not _moved(here, before) and not _held_still(keyframes, j, name, closed):
                 break
             j -= 1
         T_anchor = _object_pose(keyframes[j], name)
@@ -108,21 +113,41 @@ def anchors(keyframes: list[Keyframe]) -> list[Anchor]:
     return out
 
 
-def is_closed(kf: Keyframe) -> bool:
-    """Whether a keyframe's hand is closed: its motor commands sum to at least ``CLOSED_SUM``."""
-    return sum(kf.motor_commands) >= CLOSED_SUM
+def closed_sum(keyframes: list[Keyframe]) -> float:
+    """The motor sum from which a hand of this arm is closed [units].
+
+    ``CLOSED_SUM``, or ``CLOSED_FRACTION`` of the arm's hold closure where that is higher. A demonstrated hand
+    approaching an object is partly curled, and an image-based estimate curls it more: MediaPipe gave Hand
+    Over's left hand a 1782 pre-shape before it took the cup (1233 on the recorded hand track, 3900 once it
+    held it), and at a fixed 1500 the runtime read the pre-shape as the grasp, found no in-place closure to
+    approach straight and measured a hold of a cup the hand had not reached.
+    """
+    return max(float(CLOSED_SUM), CLOSED_FRACTION * hold_closure(keyframes))
 
 
-def _held_still(keyframes: list[Keyframe], j: int, name: str) -> bool:
+def hold_closure(keyframes: list[Keyframe]) -> float:
+    """The arm's hold closure: ``HOLD_PERCENTILE`` of its keyframes' motor sums (0 without keyframes) [units]."""
+    if not keyframes:
+        return 0.0
+    return float(np.percentile([sum(kf.motor_commands) for kf in keyframes], HOLD_PERCENTILE))
+
+
+def is_closed(kf: Keyframe, threshold: float) -> bool:
+    """Whether a keyframe's hand is closed: its motor commands sum to at least ``threshold`` (:func:`closed_sum`)."""
+    return sum(kf.motor_commands) >= threshold
+
+
+def _held_still(keyframes: list[Keyframe], j: int, name: str, closed: float) -> bool:
     """Whether the closed hand held the object still from keyframe j-1 to j after carrying it.
 
     Held: the hand closed at both and the object fixed relative to the EE; after carrying: it had moved
     since the hand closed (a grasp closing on the object at rest is not a carry yet).
     """
-    if not (is_closed(keyframes[j - 1]) and is_closed(keyframes[j]) and _relation_fixed(keyframes, j, name)):
+    if not (is_closed(keyframes[j - 1], closed) and is_closed(keyframes[j], closed)
+            and _relation_fixed(keyframes, j, name)):
         return False
     i = j - 1
-    while i > 0 and is_closed(keyframes[i - 1]):
+    while i > 0 and is_closed(keyframes[i - 1], closed):
         i -= 1
     first, now = _object_pose(keyframes[i], name), _object_pose(keyframes[j], name)
     return first is not None and now is not None and _moved(first, now)
@@ -187,5 +212,5 @@ def mirror_skill(skill: Skill) -> Skill:
     return skill.model_copy(update={"arms": arms, "steps": steps})
 
 
-__all__ = ["ARM_MIRROR_SIGNS", "CLOSED_SUM", "Anchor", "align_spin", "anchors", "is_closed", "mirror_skill",
-           "reground", "relative_pose"]
+__all__ = ["ARM_MIRROR_SIGNS", "CLOSED_FRACTION", "CLOSED_SUM", "HOLD_PERCENTILE", "Anchor", "align_spin", "anchors",
+           "closed_sum", "hold_closure", "is_closed", "mirror_skill", "reground", "relative_pose"]

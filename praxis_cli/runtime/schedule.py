@@ -14,7 +14,7 @@ import numpy as np
 
 from praxis_cli.geometry import Side
 from praxis_cli.runtime.approach import is_grasp_approach
-from praxis_cli.runtime.regrounding import CLOSED_SUM, Anchor, anchors
+from praxis_cli.runtime.regrounding import CLOSED_SUM, Anchor, anchors, closed_sum, hold_closure
 from praxis_cli.schema import Keyframe, Skill
 
 _SAME_TIME_S = 1e-6
@@ -39,11 +39,17 @@ class Knot:
 
 @dataclass(frozen=True)
 class Schedule:
-    """The knots of a skill and, per arm, its keyframes and their re-grounding anchors."""
+    """The knots of a skill and per arm its keyframes, re-grounding anchors and closure levels.
+
+    ``closed_units``: the motor sum from which the arm's hand is closed (``regrounding.closed_sum``);
+    ``hold_units``: its hold closure (``regrounding.hold_closure``) [units].
+    """
 
     knots: tuple[Knot, ...]
     keyframes: dict[Side, list[Keyframe]]
     anchors: dict[Side, list[Anchor]]
+    closed_units: dict[Side, float]
+    hold_units: dict[Side, float]
 
     @property
     def sides(self) -> tuple[Side, ...]:
@@ -69,10 +75,15 @@ class Schedule:
         return np.array([np.interp(t, times, values[:, j]) for j in range(6)])
 
     def hand_closed_after(self, side: Side, k: int) -> bool:
-        """Whether the demonstrated closure is complete at knot ``k`` and the next segment does not open."""
+        """Whether the demonstrated closure is complete at knot ``k`` and the next segment does not open.
+
+        It opens when it falls more than ``OPENING_UNITS`` below the lesser of the command at ``k`` and the
+        arm's hold closure: a grip estimated firmer than the arm's hold for a moment (MediaPipe's right hand on
+        Pour Water's bottle, 5149 units against 3895, back to 3895 over 1 s) relaxes without letting go.
+        """
         now = float(self.motors(side, k).sum())
         nxt = float(self.motors(side, k + 1).sum()) if k + 1 < len(self.knots) else now
-        return now >= CLOSED_SUM and nxt >= now - OPENING_UNITS
+        return now >= self.closed_units[side] and nxt >= min(now, self.hold_units[side]) - OPENING_UNITS
 
 
 def build_schedule(skill: Skill) -> Schedule:
@@ -85,7 +96,8 @@ def build_schedule(skill: Skill) -> Schedule:
             knots[-1].keyframes[side] = i
             continue
         knots.append(Knot(t, keyframes[side][i].step, {side: i}))
-    return Schedule(tuple(knots), keyframes, {s: anchors(keyframes[s]) for s in Side})
+    return Schedule(tuple(knots), keyframes, {s: anchors(keyframes[s]) for s in Side},
+                    {s: closed_sum(keyframes[s]) for s in Side}, {s: hold_closure(keyframes[s]) for s in Side})
 
 
 def interpolate_targets(

@@ -23,6 +23,7 @@ from praxis_cli.runtime.approach import (
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.executor import Executor
 from praxis_cli.runtime.navigation import TargetSeekingPlanner
+from praxis_cli.runtime.regrounding import CLOSED_SUM, HOLD_PERCENTILE, closed_sum
 from praxis_cli.runtime.schedule import Knot, build_schedule, interpolate_targets
 from praxis_cli.runtime.verifier import AlwaysSucceeds
 from praxis_cli.schema import Pose
@@ -49,6 +50,37 @@ def test_a_wrist_creeping_while_the_hand_closes_still_closes_in_place():
         right[j] = _moved(right[j], (0.0, 0.006 * (j - 3), 0.0))
     assert [i for i in range(len(right)) if is_grasp_approach(right, i)] == [3]
     right[5] = _moved(right[5], (0.0, 0.02, 0.0))  # a hand that moves on while closing is not a grasp in place
+    assert not is_grasp_approach(right, 3)
+
+
+def _with_sum(kf, total):
+    m = np.asarray(kf.motor_commands, float)
+    return kf.model_copy(update={"motor_commands": [int(v) for v in np.floor(m * total / m.sum())]})
+
+
+def test_a_curled_pre_shape_below_half_the_arms_hold_closure_is_still_open():
+    """MediaPipe curls a hand approaching a cup more than the person did (Hand Over's left: 1782 before contact)."""
+    right = list(task_skill("hand_over").arms.right)
+    hold = float(np.percentile([sum(kf.motor_commands) for kf in right], HOLD_PERCENTILE))
+    for j in (3, 4):  # arrival and waiting: curled past the fixed floor, below half the hold
+        right[j] = _with_sum(right[j], 0.5 * hold - 100)
+    assert sum(right[3].motor_commands) > CLOSED_SUM and closed_sum(right) == pytest.approx(0.5 * hold)
+    assert [i for i in range(len(right)) if is_grasp_approach(right, i)] == [3]
+    right[4] = _with_sum(right[4], 0.5 * hold + 100)  # closed at the keyframe after the arrival
+    assert is_grasp_approach(right, 3) and not is_grasp_approach(right, 4)
+
+
+def test_an_arm_that_never_holds_firmly_is_closed_from_the_fixed_floor():
+    right = [_with_sum(kf, min(sum(kf.motor_commands), 1800)) for kf in task_skill("hand_over").arms.right]
+    assert closed_sum(right) == CLOSED_SUM
+
+
+def test_a_hand_arriving_from_a_few_centimetres_away_is_an_approach():
+    """MediaPipe lost Hand Over's left hand for 0.8 s and saw it again 3-4 cm from where it closed."""
+    right = list(task_skill("hand_over").arms.right)
+    right[2] = right[3].model_copy(update={"T_robot_ee": _moved(right[3], (0.0, 0.0, 0.03)).T_robot_ee})
+    assert is_grasp_approach(right, 3)
+    right[2] = _moved(right[3], (0.0, 0.0, 0.01))  # the same pose: the approach starts before it
     assert not is_grasp_approach(right, 3)
 
 

@@ -15,6 +15,7 @@ from praxis_cli.runtime.grasp_mapping import (
     mapped_target,
     releasing,
     unrolled,
+    upright_roll,
 )
 from praxis_cli.runtime.schedule import build_schedule
 from praxis_cli.tasks import get_task
@@ -83,6 +84,28 @@ def test_a_tilted_palm_over_the_tall_bottle_is_rolled_until_the_hand_clears_it()
     c = _axis_point(T, T_bottle)
     palm = lambda P: P @ PALM_CENTRE_EE  # noqa: E731
     assert np.linalg.norm(palm(U) - c) == pytest.approx(np.linalg.norm(palm(T) - c))
+
+
+@pytest.mark.parametrize("rpy_deg", [(-8, 0, 0), (-4, 0, 0), (0, 0, 0), (4, 0, 0), (8, 0, 0), (0, -4, 0), (0, 4, 0),
+                                     (0, 0, -4), (0, 0, 4)])
+def test_a_wrap_over_the_rim_is_rolled_to_the_upright_palm(rpy_deg):
+    """Hand Over's left wrap, rolled 60 deg over the rim, turned a few degrees (MediaPipe's fingers were 6 deg
+    off square to the cup's axis). Rolled only as far as the open hand first cleared the cup, the palm stayed
+    10-25 deg over the rim, and in simulation the Revo2 fingers closed on the rim and lost the cup."""
+    T, T_cup, bounds = _mapped_side_grasp("hand_over", "cup", "side_left")
+    T = T @ SE3.from_rpy_xyz(tuple(np.deg2rad(rpy_deg)), (0.0, 0.0, 0.0))
+    assert not _open_hand_clear(T, T_cup, bounds)
+    U = unrolled(T, T_cup, bounds)
+    axis, normal = T_cup.rotation.as_matrix()[:, 2], U.rotation.as_matrix()[:, 2]
+    assert abs(float(normal @ axis)) < 1e-9 and _open_hand_clear(U, T_cup, bounds)
+    assert np.allclose(U.rotation.as_matrix()[:, 0], T.rotation.as_matrix()[:, 0])
+    assert abs(upright_roll(T, T_cup)) == pytest.approx(T.rotation.angle_to(U.rotation))
+
+
+def test_a_grasp_from_above_has_no_upright_roll():
+    T_cup = SE3.from_translation((0.4, 0.0, 0.8))
+    T = T_cup @ SE3.from_rpy_xyz((0.0, np.pi / 2, 0.0), (0.0, 0.0, 0.2))  # fingers down the axis
+    assert upright_roll(T, T_cup) is None
 
 
 def test_a_cup_wrap_that_clears_stays_as_mapped():

@@ -2,8 +2,20 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from praxis_cli.geometry import SE3, SO3
-from praxis_cli.runtime.regrounding import align_spin, anchors, mirror_skill, reground, relative_pose
+from praxis_cli.geometry import SE3, SO3, Side
+from praxis_cli.runtime.regrounding import (
+    CLOSED_FRACTION,
+    CLOSED_SUM,
+    HOLD_PERCENTILE,
+    align_spin,
+    anchors,
+    closed_sum,
+    hold_closure,
+    mirror_skill,
+    reground,
+    relative_pose,
+)
+from praxis_cli.runtime.schedule import build_schedule
 from tests.runtime.fakes import task_skill
 from tests.skill_builder import build_skill
 
@@ -58,3 +70,33 @@ def test_a_cup_held_still_in_the_air_is_anchored_where_it_was_picked():
         lifted += kf.object_poses["cup"].to_se3().translation[2] > table_z + 0.02
         assert abs(keyframes[anchor.anchor_index].object_poses["cup"].to_se3().translation[2] - table_z) < 0.005
     assert lifted >= 3  # lifted, waiting while the bottle is picked, meeting, pouring
+
+
+def _with_sums(keyframes, sums):
+    out = []
+    for kf, total in zip(keyframes, sums, strict=True):
+        m = np.asarray(kf.motor_commands, float)
+        out.append(kf.model_copy(update={"motor_commands": [int(v) for v in np.floor(m * total / max(m.sum(), 1))]}))
+    return out
+
+
+def test_a_grip_estimated_firmer_for_a_moment_relaxes_without_letting_go():
+    """MediaPipe's right hand on Pour Water's bottle: 5149 units against the arm's 3895 hold, back over 1 s."""
+    skill = task_skill("pour_water")
+    right = list(skill.arms.right)
+    closed = [i for i, kf in enumerate(right) if sum(kf.motor_commands) > 3000]
+    peak = closed[len(closed) // 2]
+    right[peak] = _with_sums([right[peak]], [5100])[0]
+    schedule = build_schedule(skill.model_copy(update={"arms": skill.arms.model_copy(update={"right": right})}))
+    k = next(k for k, knot in enumerate(schedule.knots) if knot.keyframes.get(Side.RIGHT) == peak)
+    assert schedule.hold_units[Side.RIGHT] < 4000 and schedule.hand_closed_after(Side.RIGHT, k)
+    opens = [k for k in range(1, len(schedule.knots))
+             if schedule.hand_closed_after(Side.RIGHT, k - 1) and not schedule.hand_closed_after(Side.RIGHT, k)]
+    assert [schedule.knots[k].step for k in opens] == ["place bottle"]  # it lets go once, where it did
+
+
+def test_the_hold_closure_is_the_upper_quartile_of_the_arms_closures():
+    left = list(task_skill("pour_water").arms.left)
+    sums = [sum(kf.motor_commands) for kf in left]
+    assert hold_closure(left) == np.percentile(sums, HOLD_PERCENTILE)
+    assert closed_sum(left) == max(CLOSED_SUM, CLOSED_FRACTION * hold_closure(left)) and hold_closure([]) == 0.0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass
@@ -11,8 +12,8 @@ from typing import Any
 import numpy as np
 
 from praxis_cli.compile import events as ev
+from praxis_cli.compile import holds, retarget, se3_batch, settle, steps
 from praxis_cli.compile import objects as obj
-from praxis_cli.compile import retarget, se3_batch, steps
 from praxis_cli.compile.keyframes import KeyframeSelection, select_keyframes, smoothed_magnitude
 from praxis_cli.compile.options import CompileOptions
 from praxis_cli.compile.robot_frame import ArmTrajectory, ee_poses, palm_points
@@ -81,19 +82,39 @@ def gap_bridges(rows: np.ndarray, motors: np.ndarray, max_step: int) -> list[tup
 
 
 def arm_keyframes(traj: ArmTrajectory, points: Mapping[str, np.ndarray], options: CompileOptions) -> ArmResult:
-    """Interaction events and keyframes of one arm."""
-    normalised = np.clip(traj.angles_deg[:, _CONTROLLED] / retarget.h_max_deg(options.hand_limits), 0.0, 1.0)
-    closure = normalised.mean(axis=1)
-    grasps = ev.closure_changes(closure, traj.t_s, options.events)
-    presses = ev.joint_changes(normalised, traj.t_s, options.events, grasps)
-    palm = palm_points(traj.T_robot_ee, ev.PALM_IN_HAND_M)
-    interactions = ev.closure_events(grasps, palm, points, options.events)
+    """Interaction events and keyframes of one arm.
+
+    Its holds are kept closed (``compile/holds.py``; the events are found again on the filled closure) and its
+    grasps settled to one pose each (``compile/settle.py``).
+    """
+    closure, grasps, presses, interactions = _closure_events(traj, points, options)
+    if options.fill_holds:
+        spans = holds.hold_spans(closure, grasps, interactions)
+        if spans:
+            angles = holds.filled_holds(traj.angles_deg, spans)
+            traj = dataclasses.replace(traj, angles_deg=angles,
+                                       motors=retarget.motor_commands(angles, options.hand_limits))
+            closure, grasps, presses, interactions = _closure_events(traj, points, options)
+    if options.settle_grasps:
+        T = settle.settled_grasps(traj.T_robot_ee, traj.t_s, grasps, interactions, points)
+        traj = dataclasses.replace(traj, T_robot_ee=T)
     interactions += [ev.Event(i, "closure_change") for a, b, _ in presses for i in (a, b)]
     _, smooth = smoothed_magnitude(traj.T_robot_ee, traj.t_s, options.keyframes)
     interactions += ev.motion_events(smooth, options.events)
     selection = select_keyframes(traj.T_robot_ee, traj.t_s, interactions, options.keyframes, traj.motors,
                                  options.max_motor_step)
     return ArmResult(traj, selection, closure, tuple(sorted([*grasps, *presses])))
+
+
+def _closure_events(traj: ArmTrajectory, points: Mapping[str, np.ndarray], options: CompileOptions) -> tuple[
+        np.ndarray, list[tuple[int, int, float]], list[tuple[int, int, float]], list[ev.Event]]:
+    """(mean closure (N,), closure stretches, single-joint stretches, closure events) of one arm."""
+    normalised = np.clip(traj.angles_deg[:, _CONTROLLED] / retarget.h_max_deg(options.hand_limits), 0.0, 1.0)
+    closure = normalised.mean(axis=1)
+    grasps = ev.closure_changes(closure, traj.t_s, options.events)
+    presses = ev.joint_changes(normalised, traj.t_s, options.events, grasps)
+    palm = palm_points(traj.T_robot_ee, ev.PALM_IN_HAND_M)
+    return closure, grasps, presses, ev.closure_events(grasps, palm, points, options.events)
 
 
 def _activity(arm: ArmResult, options: CompileOptions) -> steps.ArmActivity:

@@ -26,6 +26,8 @@ class CompileOptions:
             to use instead of ArUco on the colour images.
         strict: Any dropped keyframe is an error (exit 4).
         held_hands: Complete hands hidden behind an object they hold from its track (compile/held_hands.py).
+        settle_grasps: Give each closure onto an object one grasp pose (compile/settle.py).
+        fill_holds: Keep a hand holding an object closed until it lets go (compile/holds.py).
         seed: Seed of every random choice (IK restarts, the hand fit).
         min_detection_rate: A hand detected in fewer of the frames is treated as absent (0..1).
         max_depth_missing: Largest fraction of detected frames with no depth at the wrist (0..1).
@@ -48,6 +50,8 @@ class CompileOptions:
     object_track_topic: str | None = None
     strict: bool = False
     held_hands: bool = True
+    settle_grasps: bool = True
+    fill_holds: bool = True
     seed: int = 0
     min_detection_rate: float = 0.2
     max_depth_missing: float = 0.5
@@ -73,6 +77,8 @@ class CompileOptions:
             "hand_track_topic": self.hand_track_topic,
             "strict": self.strict,
             "held_hands": self.held_hands,
+            "settle_grasps": self.settle_grasps,
+            "fill_holds": self.fill_holds,
             "seed": self.seed,
             "min_detection_rate": self.min_detection_rate,
             "max_depth_missing": self.max_depth_missing,

@@ -27,6 +27,8 @@ for, the hidden hand's wrist is ``T_camera_object(t) @ T_object_wrist``:
    in the power wrap (``tasks.presets.POWER``); before it, where the side is not seen, a reach over ``REACH_S``
    from the pre-grasp (``tasks.choreography.back_off``) in ``REACH_SHAPE`` and a closure over ``CLOSE_S`` at
    the grasp; after it, an opening over ``OPEN_S`` and a withdrawal along the fingers over ``WITHDRAW_S``.
+   The completion owns its frames up to the end of the hold: a sighting during the reach is replaced (see
+   :func:`with_completed`); a run the side is seen holding just before (after) gets no reach (withdrawal).
    Completed frames are valid, not detected, at confidence ``COMPLETED_CONFIDENCE``.
 
 The synthetic sample demos are made with the same preset closure and similar wraps (``tasks/``), so figures on
@@ -274,7 +276,8 @@ def _segment(T_from: np.ndarray, T_to: np.ndarray, s: np.ndarray) -> np.ndarray:
 
 
 def completed_frames(run: np.ndarray, T_camera_object: np.ndarray, T_object_wrist: np.ndarray,
-                     T_robot_camera: np.ndarray, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                     T_robot_camera: np.ndarray, dt_s: float, reach: bool = True,
+                     withdraw: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(frames (M,), ``T_camera_wrist`` (M, 4, 4), angles (M, 11)) of a completed hold, reach and withdrawal.
 
     Frames may lie outside the clip; :func:`with_completed` keeps those inside it.
@@ -285,16 +288,20 @@ def completed_frames(run: np.ndarray, T_camera_object: np.ndarray, T_object_wris
         T_object_wrist: (4, 4) the grasp.
         T_robot_camera: (4, 4) the camera in the robot frame.
         dt_s: Frame period [s].
+        reach: Complete the reach and closure before the run (False: the hand is seen holding just before).
+        withdraw: Complete the opening and withdrawal after it (False: it is seen holding just after).
     """
-    n_close, n_open = max(int(round(CLOSE_S / dt_s)), 1), max(int(round(OPEN_S / dt_s)), 1)
+    n_close, n_open = (max(int(round(CLOSE_S / dt_s)), 1), max(int(round(OPEN_S / dt_s)), 1))
     n_reach, n_withdraw = int(round(REACH_S / dt_s)), int(round(WITHDRAW_S / dt_s))
+    n_close, n_reach = (n_close, n_reach) if reach else (0, 0)
+    n_open, n_withdraw = (n_open, n_withdraw) if withdraw else (0, 0)
     held = T_camera_object @ T_object_wrist
     pre = _in_robot(held[0], T_robot_camera, lambda T: back_off(T, *PREGRASP_M))
     away = _in_robot(held[-1], T_robot_camera, lambda T: slid_back(T, *WITHDRAW_M))
-    reach = _segment(pre, held[0], np.arange(n_reach) / max(n_reach, 1))
-    withdraw = _segment(held[-1], away, np.arange(1, n_withdraw + 1) / max(n_withdraw, 1))
-    poses = np.concatenate([reach, np.repeat(held[:1], n_close, 0), held, np.repeat(held[-1:], n_open, 0),
-                            withdraw])
+    reach_poses = _segment(pre, held[0], np.arange(n_reach) / max(n_reach, 1))
+    withdrawal = _segment(held[-1], away, np.arange(1, n_withdraw + 1) / max(n_withdraw, 1))
+    poses = np.concatenate([reach_poses, np.repeat(held[:1], n_close, 0), held, np.repeat(held[-1:], n_open, 0),
+                            withdrawal])
     angles = np.concatenate([np.tile(REACH_SHAPE, (n_reach, 1)), _lerp(REACH_SHAPE, POWER, n_close),
                              np.tile(POWER, (len(run), 1)), _lerp(POWER, OPEN, n_open),
                              np.tile(OPEN, (n_withdraw, 1))])
@@ -304,7 +311,13 @@ def completed_frames(run: np.ndarray, T_camera_object: np.ndarray, T_object_wris
 
 def with_completed(track: HandTrack, frames: np.ndarray, T_camera_wrist: np.ndarray, angles_deg: np.ndarray,
                    run: np.ndarray) -> tuple[HandTrack, np.ndarray]:
-    """``track`` with the completed frames written (all of ``run``; elsewhere only where it is not seen).
+    """``track`` with the completed frames written (all up to the end of ``run``; after it only where not seen).
+
+    A sighting during the completed reach is replaced by it: Pour Water's right hand, seen for two frames on
+    its way down onto the bottle from above, lay 6-9 cm above the reach from the side into the modelled grasp;
+    kept, the keyframes went down, up to the sightings and down again, and the robot's hand, coming from
+    them, knocked the bottle over on its way to its own pre-grasp (3 of 3 traced layouts; the reach through
+    the sightings instead, knocked it over in 8 of 10).
 
     Returns:
         The new track and the frames written.
@@ -312,7 +325,7 @@ def with_completed(track: HandTrack, frames: np.ndarray, T_camera_wrist: np.ndar
     n = len(track.t_s)
     inside = (frames >= 0) & (frames < n)
     frames, T_camera_wrist, angles_deg = frames[inside], T_camera_wrist[inside], angles_deg[inside]
-    keep = ~seen_frames(track, frames) | np.isin(frames, run)
+    keep = ~seen_frames(track, frames) | (frames <= run[-1])
     frames, T_camera_wrist, angles_deg = frames[keep], T_camera_wrist[keep], angles_deg[keep]
     arrays = {k: np.array(getattr(track, k)) for k in ("valid", "T_camera_wrist", "landmarks_camera",
                                                       "angles_deg", "confidence")}
@@ -367,7 +380,8 @@ def _complete_object(tracks: dict[Side, HandTrack], template: HandTrack, observa
         relation = None if side is None else relations[side]
         if relation is None:
             continue
-        filled = completed_frames(run, T_co[a:b + 1], relation[0], T_robot_camera, dt)
+        filled = completed_frames(run, T_co[a:b + 1], relation[0], T_robot_camera, dt,
+                                  reach=around[0] != side, withdraw=around[1] != side)
         tracks[side], written = with_completed(tracks.get(side) or blank_track(template, side), *filled, run)
         out.append(HeldHand(side, name, (int(run[0]), int(run[-1])), relation[1], relation[0], written))
     return out

@@ -81,6 +81,32 @@ def test_a_carry_no_seen_hand_accounts_for_is_completed_on_the_unseen_side():
     np.testing.assert_allclose(right.angles_deg[held[0].completed[-1]], OPEN)  # and withdraws open
 
 
+def test_a_sighting_during_the_completed_reach_is_replaced_by_it():
+    """Pour Water's right hand was seen for two frames on its way down onto the bottle, then hidden behind it."""
+    hands, obs = _scene()
+    _, held = hh.complete_held_hands(hands, obs, get_task("hand_over"), (Side.LEFT, Side.RIGHT), T_RC)
+    reach = held[0].completed[: held[0].completed.tolist().index(held[0].frames[0])]
+    high = np.linalg.inv(T_RC) @ SE3.from_translation((0.40, -0.20, 0.15)).as_matrix()  # above the cup
+    valid = np.zeros(N, bool)
+    valid[reach[3:5]] = True
+    hands[Side.RIGHT] = _track(Side.RIGHT, valid, np.repeat(high[None], N, 0), np.tile(OPEN, (N, 1)))
+    tracks, again = hh.complete_held_hands(hands, obs, get_task("hand_over"), (Side.LEFT, Side.RIGHT), T_RC)
+    assert again[0].frames == held[0].frames and np.array_equal(again[0].completed, held[0].completed)
+    np.testing.assert_allclose(tracks[Side.RIGHT].angles_deg[reach[3:5]], np.tile(PREGRASP, (2, 1)))
+    assert not np.allclose(tracks[Side.RIGHT].T_camera_wrist[reach[3]], high)
+
+
+def test_a_run_the_side_is_seen_holding_right_before_gets_no_reach():
+    run = np.arange(50, 60)
+    T_co = _cup_path(run)
+    grasp = hh.wrap_prior(Side.RIGHT, T_RC @ T_co[0], CUP)
+    frames, poses, angles = hh.completed_frames(run, T_co, grasp, T_RC, DT, reach=False)
+    assert frames[0] == run[0] and len(frames) == len(run) + round(hh.OPEN_S / DT) + round(hh.WITHDRAW_S / DT)
+    np.testing.assert_allclose(angles[: len(run)], np.tile(POWER, (len(run), 1)))
+    frames, _, _ = hh.completed_frames(run, T_co, grasp, T_RC, DT, reach=False, withdraw=False)
+    assert np.array_equal(frames, run)
+
+
 def test_a_hand_seen_holding_is_left_as_it_is():
     hands, obs = _scene(right_seen_holding=True)
     tracks, held = hh.complete_held_hands(hands, obs, get_task("hand_over"), (Side.LEFT, Side.RIGHT), T_RC)

@@ -119,7 +119,7 @@ def tracks_from_observations(
     stationary = None if options.stationary_s is None else max(round(options.stationary_s / dt_s), 2)
     sides = assign_sides(
         frames, max_gap, min_stationary_frames=stationary, max_stationary_motion_px=options.stationary_motion_px,
-        working_sides=options.working_sides,
+        working_sides=options.working_sides, center_u=intrinsics.cx,
     )
     tracks: dict[Side, HandTrack] = {}
     for side, observations in sides.items():

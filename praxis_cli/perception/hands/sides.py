@@ -3,9 +3,11 @@
 Neither cue is reliable alone: on the rendered demos MediaPipe's handedness label is wrong in 5-45 % of
 the frames (at scores up to 0.89), and the 3D check fails on a palm seen edge-on. Detections are first linked
 into tracklets by continuity (nearest landmarks in the image, gated by the hand's size, across short gaps);
-each tracklet's side is then decided by a sum over its frames of two votes: its geometry, the thumb side
+each tracklet's side is then decided by a sum over its frames of three votes: its geometry, the thumb side
 against the palmar normal (:func:`.hand_frame.chirality` of the lifted 3D points) weighted by how far the
-palm is from edge-on (:func:`.hand_frame.edge_on_confidence`), and MediaPipe's label weighted by its log-odds.
+palm is from edge-on (:func:`.hand_frame.edge_on_confidence`), MediaPipe's label weighted by its log-odds, and
+a weak one from where the wrist is in the image (the head camera looks ahead of the demonstrator, so a right
+hand works mostly in the right half; ``POSITION_GAIN``).
 Tracklets that overlap in time get different sides, the most certain tracklet first.
 
 Two kinds of detection are not the demonstrator's working hands and are dropped first: a hand whose wrist
@@ -30,6 +32,11 @@ from praxis_cli.perception.hands.track import HandObservation
 # 0.35 at a score of 0.95. Wrong labels on the rendered demos had scores up to 0.89 (a vote of 0.25).
 LABEL_GAIN = 0.12
 LABEL_MAX_SCORE = 0.99  # scores are clipped here (log-odds 4.6: a vote of at most 0.55)
+POSITION_GAIN = 0.3
+"""Vote of a wrist at the image's right (left) edge, per frame, falling linearly to 0 at the principal point.
+Hand Over's right hand, first seen for 4 frames near the right edge as it takes the cup (the palm edge-on,
+geometry -1.16, labels +0.94), went to the left by 0.22 without it; that left arm was then placed 55 cm
+from the demonstrator's left wrist. A hand-over brings the right hand to the middle, not past it."""
 CHIRALITY_SCALE = 0.08  # chirality at which the geometric vote saturates (relaxed hand: about 0.2)
 DUPLICATE_PX = 0.25  # two detections closer than this share of the hand size are one hand
 VELOCITY_FRAMES = 4  # observations a tracklet's image velocity is measured over
@@ -64,9 +71,13 @@ class _Tracklet:
     def frames(self) -> set[int]:
         return {o.frame for o in self.observations}
 
-    def vote(self) -> float:
-        """> 0 for a right hand, < 0 for a left one."""
-        return _geometric_vote(self.observations) + float(sum(_label_vote(o) for o in self.observations))
+    def vote(self, center_u: float | None = None) -> float:
+        """> 0 for a right hand, < 0 for a left one.
+
+        ``center_u``: the image's principal point u [px] for the position vote, or None (none).
+        """
+        labels = float(sum(_label_vote(o) for o in self.observations))
+        return _geometric_vote(self.observations) + labels + _position_vote(self.observations, center_u)
 
 
 def _hand_size_px(observation: HandObservation) -> float:
@@ -95,6 +106,14 @@ def _geometric_vote(observations: Sequence[HandObservation]) -> float:
         return 0.0
     votes = np.clip(chirality(points[complete]) / CHIRALITY_SCALE, -1.0, 1.0)
     return float(np.sum(votes * edge_on_confidence(points[complete])))
+
+
+def _position_vote(observations: Sequence[HandObservation], center_u: float | None) -> float:
+    """Sum over frames of ``POSITION_GAIN`` times the wrist's image u offset from ``center_u``, as a share of it."""
+    if center_u is None or center_u <= 0.0:
+        return 0.0
+    u = np.array([o.landmarks_px[WRIST, 0] for o in observations], dtype=float)
+    return float(POSITION_GAIN * np.sum(np.clip((u - center_u) / center_u, -1.0, 1.0)))
 
 
 def _label_vote(observation: HandObservation) -> float:
@@ -178,6 +197,7 @@ def assign_sides(
     min_stationary_frames: int | None = None,
     max_stationary_motion_px: float = 10.0,
     working_sides: Sequence[Side] | None = None,
+    center_u: float | None = None,
 ) -> dict[Side, list[HandObservation | None]]:
     """Per side, its observation in each frame (None where not seen).
 
@@ -191,12 +211,13 @@ def assign_sides(
             (a hand seen alone) takes it; where two hands are seen together the votes decide. In a one-armed
             task the votes split the working hand into two sides where its view makes the geometry ambiguous
             (manipulate_pipette's turned grip: both tracks spread across 25 cm of robot y).
+        center_u: The image's principal point u [px] for the position vote (``POSITION_GAIN``); None: none.
     """
     chosen: list[tuple[_Tracklet, Side]] = []
     linked = tracklets(frames, max_gap_frames)
     if min_stationary_frames is not None:
         linked = [t for t in linked if not is_stationary(t, min_stationary_frames, max_stationary_motion_px)]
-    voted = [(t, t.vote()) for t in (_Tracklet(o) for o in linked)]
+    voted = [(t, t.vote(center_u)) for t in (_Tracklet(o) for o in linked)]
     only = working_sides[0] if working_sides is not None and len(set(working_sides)) == 1 else None
     for tracklet, vote in sorted(voted, key=lambda item: -abs(item[1])):
         alone = not any(t is not tracklet and t.frames() & tracklet.frames() for t, _ in voted)

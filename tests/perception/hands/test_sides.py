@@ -156,3 +156,21 @@ def test_one_hand_split_with_a_few_duplicate_frames_at_the_seam_keeps_its_side()
     assigned = assign_sides(frames, max_gap_frames=2)
     assert all(o is None for o in assigned[Side.LEFT])
     assert sum(o is not None for o in assigned[Side.RIGHT]) == 60  # every frame once: the seam frames trimmed
+
+
+def test_a_brief_ambiguous_hand_near_the_images_right_edge_is_the_right_hand() -> None:
+    """Regression (Hand Over sample): the right hand's first 4 detections as it takes the cup, palm edge-on
+    (geometry -1.16), labels +0.94, near the image's right edge; it went to the left by 0.22."""
+    from praxis_cli.perception.hands.sides import POSITION_GAIN, _geometric_vote, _label_vote
+
+    right = make_clip(4, Side.RIGHT, seed=21, outlier_rate=0.0, missing_rate=0.0)
+    frames = []
+    for o in right.observations:
+        mirrored = o.points_camera * np.array([-0.05, 1.0, 1.0])  # nearly edge-on, thumb side over: "left"
+        u = o.landmarks_px - o.landmarks_px[0] + np.array([600.0, 240.0])  # wrist at u = 600 of 640
+        frames.append([dataclasses.replace(o, points_camera=mirrored, landmarks_px=u, label=Side.RIGHT, score=0.95)])
+    observations = [f[0] for f in frames]
+    geometry_and_labels = _geometric_vote(observations) + sum(_label_vote(o) for o in observations)
+    assert -4 * POSITION_GAIN * (280.0 / 320.0) < geometry_and_labels < 0.0  # left, by less than the position
+    assert all(o is None for o in assign_sides(frames, max_gap_frames=5)[Side.RIGHT])
+    assert all(o is None for o in assign_sides(frames, max_gap_frames=5, center_u=320.0)[Side.LEFT])

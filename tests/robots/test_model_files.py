@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import mujoco
 import numpy as np
 import pinocchio as pin
@@ -96,10 +98,30 @@ def test_mjcf_mimic_equalities_hold_after_stepping() -> None:
     assert dist == pytest.approx(1.155 * prox, abs=0.02)
 
 
+_NUMBER = re.compile(r"[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
+
+
+def _same_up_to_last_digits(shipped: str, fresh: str, rel: float = 1e-12) -> bool:
+    """Equal text, numbers equal to ``rel`` (a rotation's Euler angles differ in the 16th digit between numpy
+    builds: the camera site's -2.4015730507441972 against ...977)."""
+    if _NUMBER.split(shipped) != _NUMBER.split(fresh):
+        return False
+    a = np.array([float(v) for v in _NUMBER.findall(shipped)])
+    b = np.array([float(v) for v in _NUMBER.findall(fresh)])
+    return a.shape == b.shape and bool(np.allclose(a, b, rtol=rel, atol=1e-15))
+
+
 def test_shipped_files_equal_a_fresh_generation() -> None:
     texts = model_files_text()
-    assert shipped_urdf_path().read_text() == texts[shipped_urdf_path().name]
-    assert shipped_mjcf_path().read_text() == texts[shipped_mjcf_path().name]
+    for path in (shipped_urdf_path(), shipped_mjcf_path()):
+        assert _same_up_to_last_digits(path.read_text(), texts[path.name]), path.name
+
+
+def test_the_comparison_of_generated_files_sees_a_changed_digit_or_word() -> None:
+    text = '<site name="a" pos="0.0576235 0.01753" euler="-2.4015730507441972 4.5e-17"/>'
+    assert _same_up_to_last_digits(text, text.replace("7441972", "7441977"))
+    assert not _same_up_to_last_digits(text, text.replace("0.01753", "0.01754"))
+    assert not _same_up_to_last_digits(text, text.replace('"a"', '"b"'))
 
 
 def test_model_has_29_body_joints_and_11_joints_per_hand(models) -> None:

@@ -16,7 +16,7 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, interpolate
 from praxis_cli.kinematics import ArmKinematics, IKOptions
-from praxis_cli.runtime.regrounding import closed_sum, is_closed
+from praxis_cli.runtime.regrounding import closed_flags
 from praxis_cli.schema import Keyframe
 
 APPROACH_M = 0.10
@@ -40,22 +40,22 @@ MAX_PATH_STEP_RAD = 0.3
 def is_grasp_approach(keyframes: list[Keyframe], i: int) -> bool:
     """Whether keyframe ``i`` is where the open hand arrives to grasp.
 
-    Its hand is open (:func:`praxis_cli.runtime.regrounding.closed_sum`), a later keyframe at the same pose
+    Its hand is open (:func:`praxis_cli.runtime.regrounding.closed_flags`), a later keyframe at the same pose
     (the hand waits and closes in place) is closed, and the previous keyframe is elsewhere (farther than
     ``SAME_POSE_M``): the hand arrives there. (This was "more than half the approach away", 2 cm when the
     approach was 4 cm; at 10 cm it missed Hand Over's left hand taking the cup, which MediaPipe sees arrive
     from 3-4 cm, after losing it for 0.8 s.)
     """
-    closed = closed_sum(keyframes)
-    if i == 0 or is_closed(keyframes[i], closed):
+    closed = closed_flags(keyframes)
+    if i == 0 or closed[i]:
         return False
     T_i = keyframes[i].T_robot_ee.to_se3()
     if _distance(keyframes[i - 1].T_robot_ee.to_se3(), T_i) <= SAME_POSE_M:
         return False
-    for kf in keyframes[i + 1 :]:
-        if _distance(kf.T_robot_ee.to_se3(), T_i) > SAME_POSE_M:
+    for j in range(i + 1, len(keyframes)):
+        if _distance(keyframes[j].T_robot_ee.to_se3(), T_i) > SAME_POSE_M:
             return False
-        if is_closed(kf, closed):
+        if closed[j]:
             return True
     return False
 

@@ -21,7 +21,7 @@ import numpy as np
 from praxis_cli.geometry import SE3, SO3, Side
 from praxis_cli.runtime.approach import SAME_POSE_M, is_grasp_approach
 from praxis_cli.runtime.clearance import HAND_POINT_RADIUS_M, HAND_POINTS_EE, PALM_CENTRE_EE, ObjectBounds
-from praxis_cli.runtime.regrounding import closed_sum, is_closed
+from praxis_cli.runtime.regrounding import closed_flags
 from praxis_cli.runtime.schedule import CLOSED_SUM, OPENING_UNITS, Schedule
 from praxis_cli.schema import Keyframe
 
@@ -56,7 +56,7 @@ def grasp_span(keyframes: list[Keyframe], i: int) -> tuple[int, int] | None:
         if is_grasp_approach(keyframes, j):
             closing = _closing(keyframes, j, i)
             return None if closing is None else (j, closing)
-        if j < i and is_closed(keyframes[j], closed_sum(keyframes)):
+        if j < i and closed_flags(keyframes)[j]:
             return None
     return None
 
@@ -168,7 +168,7 @@ THUMB_OPPOSITION_UNITS = 1000
 
 
 def grasp_feedforward(motors: np.ndarray, in_grasp: bool, thumb_hold: float | None = None,
-                      closed_units: float = CLOSED_SUM) -> np.ndarray:
+                      closed: bool | None = None) -> np.ndarray:
     """The demonstrated motor command (6,), with the Revo2 thumb in opposition and its fingers open for a grasp.
 
     A human thumb's carpometacarpal rotation of a power or pinch grasp (30-60 deg) retargets to a third to two
@@ -179,13 +179,13 @@ def grasp_feedforward(motors: np.ndarray, in_grasp: bool, thumb_hold: float | No
     grasp (``grasp_mapping.grasp_episode``; the straight approach shapes the hand by its pre-grasp). There an
     open hand is the Revo2's pre-grasp, fingers straight and thumb opposed (a human pre-grasp curl of 15-30 deg
     puts the Revo2 fingertips into the far side of a cup it approaches; the closure then comes from the
-    demonstrated command and the contact stops of the tactile regulator); a closed hand (motor sum >=
-    ``closed_units``, ``Schedule.closed_units``) keeps the opposition everywhere; otherwise the demonstrated
-    value stands. At the knot that
+    demonstrated command and the contact stops of the tactile regulator); a closed hand (``closed``,
+    ``Schedule.closed_at``; None: a motor sum of at least ``CLOSED_SUM``) keeps the opposition everywhere;
+    otherwise the demonstrated value stands. At the knot that
     opens a hand the thumb holds the rotation it has (``thumb_hold``, measured; see :func:`releasing`).
     """
     out = np.array(motors, dtype=float)
-    closed = out.sum() >= closed_units
+    closed = bool(out.sum() >= CLOSED_SUM) if closed is None else closed
     if in_grasp and not closed:
         out[[0, 2, 3, 4, 5]] = 0.0
     if in_grasp or closed:
@@ -204,8 +204,7 @@ def releasing(schedule: Schedule, side: Side, k: int) -> bool:
     as the grip loosened and flung the bottle 7 cm. It turns to the demonstrated value on the way to the next
     knot, as the hand backs off.
     """
-    closed = schedule.closed_units[side]
-    return k > 0 and float(schedule.motors(side, k - 1).sum()) >= closed > float(schedule.motors(side, k).sum())
+    return k > 0 and schedule.closed_at(side, k - 1) and not schedule.closed_at(side, k)
 
 
 def in_grasp(schedule: Schedule, side: Side, k: int) -> bool:
@@ -236,10 +235,10 @@ def opening_start(keyframes: list[Keyframe], i: int) -> int | None:
 
     A person's hand opens over several frames: a compiled release has partly open keyframes (motor sum 3889 ->
     2731 -> 1782 at the Hand Over tray) before the open one. Keyframe ``i`` is one of them when it is still
-    closed (``regrounding.closed_sum``), every keyframe back to the start is more open than the one before it by
+    closed (``regrounding.closed_flags``), every keyframe back to the start is more open than the one before it by
     more than ``OPENING_UNITS``, and all lie within ``SAME_POSE_M`` of it; the start is the closed keyframe before them.
     """
-    if i == 0 or not is_closed(keyframes[i], closed_sum(keyframes)):
+    if i == 0 or not closed_flags(keyframes)[i]:
         return None
     j = i
     while j > 0 and _distance(keyframes[j - 1], keyframes[i]) <= SAME_POSE_M and (
@@ -249,11 +248,11 @@ def opening_start(keyframes: list[Keyframe], i: int) -> int | None:
 
 
 def _closing(keyframes: list[Keyframe], start: int, i: int) -> int | None:
-    closed = closed_sum(keyframes)
+    closed = closed_flags(keyframes)
     for k in range(start + 1, len(keyframes)):
         if _distance(keyframes[k], keyframes[start]) > SAME_POSE_M:
             return None
-        if is_closed(keyframes[k], closed):
+        if closed[k]:
             return k if k >= i else None
     return None
 

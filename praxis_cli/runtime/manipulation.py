@@ -118,7 +118,7 @@ class SkillRunner:
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
             motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k),
-                                           self._hold_thumb_if_releasing(schedule, s, k), schedule.closed_units[s])
+                                           self._hold_thumb_if_releasing(schedule, s, k), schedule.closed_at(s, k))
                       for s in schedule.sides}
             self._use_robot_pregrasps(schedule, k, attempt, targets, motors)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}

@@ -24,7 +24,8 @@ from praxis_cli.schema import Keyframe, Pose, Skill
 CLOSED_SUM = 1500
 """A hand whose six motor commands sum to less than this is open, whatever its arm's holds [units]."""
 CLOSED_FRACTION = 0.5
-"""... and closed from this fraction of the arm's hold closure (:func:`closed_sum`) up."""
+"""... and a hand closes at this fraction of the arm's hold closure (:func:`closed_sum`), staying closed down to
+``CLOSED_SUM`` (:func:`closed_flags`)."""
 HOLD_PERCENTILE = 75.0
 """The arm's hold closure: this percentile of its keyframes' motor sums [%]."""
 MOVED_M = 0.01
@@ -92,7 +93,7 @@ def _moved(a: SE3, b: SE3) -> bool:
 def anchors(keyframes: list[Keyframe]) -> list[Anchor]:
     """The re-grounding anchor of every keyframe of one arm (see the module docstring)."""
     out: list[Anchor] = []
-    closed = closed_sum(keyframes)
+    closed = closed_flags(keyframes)
     for k, kf in enumerate(keyframes):
         name = kf.reference_object
         if name is None or kf.T_object_ee is None:
@@ -132,22 +133,41 @@ def hold_closure(keyframes: list[Keyframe]) -> float:
     return float(np.percentile([sum(kf.motor_commands) for kf in keyframes], HOLD_PERCENTILE))
 
 
-def is_closed(kf: Keyframe, threshold: float) -> bool:
-    """Whether a keyframe's hand is closed: its motor commands sum to at least ``threshold`` (:func:`closed_sum`)."""
-    return sum(kf.motor_commands) >= threshold
+def hysteresis(sums: list[float], close_at: float) -> list[bool]:
+    """Closed at each of the motor sums ``sums`` [units] in order: from ``close_at`` up, then down to ``CLOSED_SUM``."""
+    out, closed = [], False
+    for total in sums:
+        closed = total >= close_at or (closed and total >= CLOSED_SUM)
+        out.append(closed)
+    return out
 
 
-def _held_still(keyframes: list[Keyframe], j: int, name: str, closed: float) -> bool:
+def closed_flags(keyframes: list[Keyframe]) -> list[bool]:
+    """Whether each keyframe's hand is closed: it closes at :func:`closed_sum` and opens below ``CLOSED_SUM``.
+
+    The same sum is a pre-shape before a grasp and a hand still holding as it opens: Hand Over's left reads
+    1782 before MediaPipe's contact and, on the recorded track, at its place (3889 -> 2731 -> 1782 -> 418);
+    read as open there, the runtime routed the opening hand over the cup as an empty one and knocked it off
+    the tray.
+    """
+    return hysteresis([float(sum(kf.motor_commands)) for kf in keyframes], closed_sum(keyframes))
+
+
+def is_closed(keyframes: list[Keyframe], i: int) -> bool:
+    """Whether keyframe ``i``'s hand is closed (:func:`closed_flags`)."""
+    return closed_flags(keyframes)[i]
+
+
+def _held_still(keyframes: list[Keyframe], j: int, name: str, closed: list[bool]) -> bool:
     """Whether the closed hand held the object still from keyframe j-1 to j after carrying it.
 
     Held: the hand closed at both and the object fixed relative to the EE; after carrying: it had moved
     since the hand closed (a grasp closing on the object at rest is not a carry yet).
     """
-    if not (is_closed(keyframes[j - 1], closed) and is_closed(keyframes[j], closed)
-            and _relation_fixed(keyframes, j, name)):
+    if not (closed[j - 1] and closed[j] and _relation_fixed(keyframes, j, name)):
         return False
     i = j - 1
-    while i > 0 and is_closed(keyframes[i - 1], closed):
+    while i > 0 and closed[i - 1]:
         i -= 1
     first, now = _object_pose(keyframes[i], name), _object_pose(keyframes[j], name)
     return first is not None and now is not None and _moved(first, now)
@@ -213,4 +233,5 @@ def mirror_skill(skill: Skill) -> Skill:
 
 
 __all__ = ["ARM_MIRROR_SIGNS", "CLOSED_FRACTION", "CLOSED_SUM", "HOLD_PERCENTILE", "Anchor", "align_spin", "anchors",
-           "closed_sum", "hold_closure", "is_closed", "mirror_skill", "reground", "relative_pose"]
+           "closed_flags", "closed_sum", "hold_closure", "hysteresis", "is_closed", "mirror_skill", "reground",
+           "relative_pose"]

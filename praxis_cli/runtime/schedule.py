@@ -8,13 +8,14 @@ same way. Each knot belongs to the task step of its keyframe(s).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from praxis_cli.geometry import Side
 from praxis_cli.runtime.approach import is_grasp_approach
-from praxis_cli.runtime.regrounding import CLOSED_SUM, Anchor, anchors, closed_sum, hold_closure
+from praxis_cli.runtime.regrounding import CLOSED_SUM, Anchor, anchors, closed_sum, hold_closure, hysteresis
 from praxis_cli.schema import Keyframe, Skill
 
 _SAME_TIME_S = 1e-6
@@ -41,8 +42,8 @@ class Knot:
 class Schedule:
     """The knots of a skill and per arm its keyframes, re-grounding anchors and closure levels.
 
-    ``closed_units``: the motor sum from which the arm's hand is closed (``regrounding.closed_sum``);
-    ``hold_units``: its hold closure (``regrounding.hold_closure``) [units].
+    ``closed_units``: the motor sum at which the arm's hand closes (``regrounding.closed_sum``; it opens below
+    ``CLOSED_SUM``, :meth:`closed_at`); ``hold_units``: its hold closure (``regrounding.hold_closure``) [units].
     """
 
     knots: tuple[Knot, ...]
@@ -74,6 +75,15 @@ class Schedule:
         t = self.knots[k].t_s
         return np.array([np.interp(t, times, values[:, j]) for j in range(6)])
 
+    @functools.cached_property
+    def _closed(self) -> dict[Side, list[bool]]:
+        sums = {s: [float(self.motors(s, k).sum()) for k in range(len(self.knots))] for s in Side}
+        return {s: hysteresis(sums[s], self.closed_units[s]) for s in Side}
+
+    def closed_at(self, side: Side, k: int) -> bool:
+        """Whether ``side``'s interpolated hand command at knot ``k`` is closed (``regrounding.hysteresis``)."""
+        return self._closed[side][k]
+
     def hand_closed_after(self, side: Side, k: int) -> bool:
         """Whether the demonstrated closure is complete at knot ``k`` and the next segment does not open.
 
@@ -83,7 +93,7 @@ class Schedule:
         """
         now = float(self.motors(side, k).sum())
         nxt = float(self.motors(side, k + 1).sum()) if k + 1 < len(self.knots) else now
-        return now >= self.closed_units[side] and nxt >= min(now, self.hold_units[side]) - OPENING_UNITS
+        return self.closed_at(side, k) and nxt >= min(now, self.hold_units[side]) - OPENING_UNITS
 
 
 def build_schedule(skill: Skill) -> Schedule:

@@ -9,8 +9,10 @@ from praxis_cli.runtime.regrounding import (
     HOLD_PERCENTILE,
     align_spin,
     anchors,
+    closed_flags,
     closed_sum,
     hold_closure,
+    hysteresis,
     mirror_skill,
     reground,
     relative_pose,
@@ -100,3 +102,13 @@ def test_the_hold_closure_is_the_upper_quartile_of_the_arms_closures():
     sums = [sum(kf.motor_commands) for kf in left]
     assert hold_closure(left) == np.percentile(sums, HOLD_PERCENTILE)
     assert closed_sum(left) == max(CLOSED_SUM, CLOSED_FRACTION * hold_closure(left)) and hold_closure([]) == 0.0
+
+
+def test_a_hand_closes_at_half_its_hold_and_opens_below_the_floor():
+    """Hand Over's left, 1782 both as MediaPipe's pre-shape before the cup and as the recorded track's hand
+    still holding the cup on the tray as it opens (3889 -> 2731 -> 1782 -> 418)."""
+    sums = [500, 1782, 2675, 3900, 3900, 3889, 2731, 1782, 418]
+    assert hysteresis(sums, 1950) == [False, False, True, True, True, True, True, True, False]
+    assert hysteresis([1400, 1600, 1400], 1500) == [False, True, False]
+    left = _with_sums(list(task_skill("hand_over").arms.left)[:9], sums)
+    assert closed_flags(left) == hysteresis(sums, closed_sum(left)) and closed_sum(left) > 1782

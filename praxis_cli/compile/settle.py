@@ -21,6 +21,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from praxis_cli.compile.events import Event
+from praxis_cli.geometry import chordal_mean
 
 SETTLE_M = 0.02
 """A sample this close to the pose where the closure starts is part of the hand's arrival [m]."""
@@ -77,8 +78,7 @@ def arrival_start(T_robot_ee: np.ndarray, t_s: np.ndarray, start: int) -> int:
 
 def one_pose(T_window: np.ndarray, origin: np.ndarray) -> np.ndarray:
     """(n, 4, 4): the window's mean grasp carried by the object's origin ``origin`` (n, 3) [m]."""
-    u, _, vt = np.linalg.svd(T_window[:, :3, :3].sum(axis=0))
-    R = u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt
+    R = chordal_mean(T_window[:, :3, :3])
     offset = (T_window[:, :3, 3] - origin).mean(axis=0)
     out = np.array(T_window, dtype=float)
     out[:, :3, :3] = R

@@ -181,6 +181,12 @@ class SO3:
         return f"SO3(wxyz={np.round(self.as_quat_wxyz(), 5).tolist()})"
 
 
+def chordal_mean(matrices: ArrayLike) -> FloatArray:
+    """(3, 3) chordal L2 mean of (M, 3, 3) rotation matrices: the SVD projection of their average onto SO(3)."""
+    U, _, Vt = np.linalg.svd(np.asarray(matrices, dtype=np.float64).mean(axis=0))
+    return U @ np.diag([1.0, 1.0, np.sign(np.linalg.det(U @ Vt))]) @ Vt
+
+
 def quat_xyzw_from_wxyz(quat_wxyz: ArrayLike) -> FloatArray:
     """Reorder a quaternion from praxis's (w, x, y, z) to (x, y, z, w) (pinocchio coeffs, ROS, Foxglove)."""
     q = np.asarray(quat_wxyz, dtype=np.float64)

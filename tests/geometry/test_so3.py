@@ -69,3 +69,16 @@ def test_rotation_matrix_is_read_only() -> None:
 def test_zero_quaternion_is_rejected() -> None:
     with pytest.raises(InvalidInputError, match="zero norm"):
         SO3.from_quat_wxyz([0.0, 0.0, 0.0, 0.0])
+
+
+@given(rotations(), st.floats(0.01, 0.3))
+def test_the_chordal_mean_of_symmetric_turns_is_the_centre(R, angle):
+    from praxis_cli.geometry import chordal_mean
+
+    centre = R.as_matrix()
+    turns = [centre @ SO3.exp(np.array(v) * angle).as_matrix()
+             for v in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0))]
+    mean = chordal_mean(np.stack(turns))
+    assert np.allclose(mean, centre, atol=1e-9)
+    assert np.allclose(chordal_mean(np.stack([centre] * 3)), centre, atol=1e-12)
+    assert np.linalg.det(chordal_mean(np.stack(turns[:1] + [centre]))) == pytest.approx(1.0)

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from praxis_cli.geometry import chordal_mean
 from praxis_cli.perception.objects.aruco import detect_markers, make_detector, marker_pose, marker_pose_with_depth
 
 
@@ -39,13 +40,6 @@ class MarkerSpec:
 def _area(corners: np.ndarray) -> float:
     x, y = corners[:, 0], corners[:, 1]
     return 0.5 * abs(float(np.dot(x, np.roll(y, 1)) - np.dot(y, np.roll(x, 1))))
-
-
-def _mean_rotation(Rs: np.ndarray) -> np.ndarray:
-    """Chordal L2 mean of rotations (M, 3, 3): the SVD projection of their average."""
-    U, _, Vt = np.linalg.svd(Rs.mean(axis=0))
-    D = np.diag([1.0, 1.0, np.sign(np.linalg.det(U @ Vt))])
-    return U @ D @ Vt
 
 
 @dataclass(frozen=True)
@@ -93,7 +87,7 @@ class ObjectObservations:
 def mean_pose(poses: np.ndarray) -> np.ndarray:
     """(4, 4): the median position and chordal-mean rotation of (M, 4, 4) poses."""
     out = np.eye(4)
-    out[:3, :3] = _mean_rotation(poses[:, :3, :3])
+    out[:3, :3] = chordal_mean(poses[:, :3, :3])
     out[:3, 3] = np.median(poses[:, :3, 3], axis=0)
     return out
 

@@ -291,7 +291,7 @@ def completed_frames(run: np.ndarray, T_camera_object: np.ndarray, T_object_wris
         reach: Complete the reach and closure before the run (False: the hand is seen holding just before).
         withdraw: Complete the opening and withdrawal after it (False: it is seen holding just after).
     """
-    n_close, n_open = (max(int(round(CLOSE_S / dt_s)), 1), max(int(round(OPEN_S / dt_s)), 1))
+    n_close, n_open = max(int(round(CLOSE_S / dt_s)), 1), max(int(round(OPEN_S / dt_s)), 1)
     n_reach, n_withdraw = int(round(REACH_S / dt_s)), int(round(WITHDRAW_S / dt_s))
     n_close, n_reach = (n_close, n_reach) if reach else (0, 0)
     n_open, n_withdraw = (n_open, n_withdraw) if withdraw else (0, 0)

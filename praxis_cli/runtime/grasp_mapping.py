@@ -50,13 +50,14 @@ def grasp_span(keyframes: list[Keyframe], i: int) -> tuple[int, int] | None:
     An episode starts at a grasp approach (:func:`praxis_cli.runtime.approach.is_grasp_approach`) and runs
     through the keyframes at the same pose up to the first closed one.
     """
+    closed = closed_flags(keyframes)
     for j in range(i, -1, -1):
         if _distance(keyframes[j], keyframes[i]) > SAME_POSE_M:
             return None
         if is_grasp_approach(keyframes, j):
             closing = _closing(keyframes, j, i)
             return None if closing is None else (j, closing)
-        if j < i and closed_flags(keyframes)[j]:
+        if j < i and closed[j]:
             return None
     return None
 

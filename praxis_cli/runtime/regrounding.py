@@ -153,11 +153,6 @@ def closed_flags(keyframes: list[Keyframe]) -> list[bool]:
     return hysteresis([float(sum(kf.motor_commands)) for kf in keyframes], closed_sum(keyframes))
 
 
-def is_closed(keyframes: list[Keyframe], i: int) -> bool:
-    """Whether keyframe ``i``'s hand is closed (:func:`closed_flags`)."""
-    return closed_flags(keyframes)[i]
-
-
 def _held_still(keyframes: list[Keyframe], j: int, name: str, closed: list[bool]) -> bool:
     """Whether the closed hand held the object still from keyframe j-1 to j after carrying it.
 
@@ -233,5 +228,5 @@ def mirror_skill(skill: Skill) -> Skill:
 
 
 __all__ = ["ARM_MIRROR_SIGNS", "CLOSED_FRACTION", "CLOSED_SUM", "HOLD_PERCENTILE", "Anchor", "align_spin", "anchors",
-           "closed_flags", "closed_sum", "hold_closure", "hysteresis", "is_closed", "mirror_skill", "reground",
+           "closed_flags", "closed_sum", "hold_closure", "hysteresis", "mirror_skill", "reground",
            "relative_pose"]

@@ -66,8 +66,9 @@ def test_a_weak_contact_starts_no_hold():
     c = np.minimum(_closure_profile(dips=()), HOLD_MIN_CLOSURE - 0.05)
     c[10:20] = np.linspace(0.1, HOLD_MIN_CLOSURE - 0.05, 10)
     c[:10] = 0.1
-    spans, _ = _spans(c)
-    assert spans == []
+    spans, stretches = _spans(c)
+    assert any(change > 0 for _, _, change in stretches)  # there is a closure and a contact ...
+    assert spans == []  # ... too weak to hold
 
 
 def test_a_dip_below_the_released_closure_ends_the_hold():

@@ -48,12 +48,14 @@ class Release(NamedTuple):
         T_robot_ee: The measured EE pose once the hand had opened.
         T_robot_ee_demo: The demonstrated EE pose of that knot's keyframe.
         step: That keyframe's step.
+        T_robot_object: Where the object was when the hand let go of it.
     """
 
     object: str
     T_robot_ee: SE3
     T_robot_ee_demo: SE3
     step: str
+    T_robot_object: SE3
 
 
 @dataclass

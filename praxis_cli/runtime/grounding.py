@@ -170,7 +170,8 @@ class KeyframeTargets:
         released = attempt.released.get(side)
         if (held is None and released is not None and released.object == anchor.object and released.step == kf.step
                 and not _away_from(anchor, True)):
-            candidates.insert(0, (_release_relative(kf, released), ""))
+            candidates[:0] = [(_release_relative(kf, released), ""),
+                              (_retreat_outward(kf, released), "a retreat straight away from the " + released.object)]
         if held is not None and T_centric is not T_wrist:
             held_bounds = self.obstacles.get(held[0])
             round_held = held_bounds is not None and held_bounds.round_about_z
@@ -333,6 +334,23 @@ def _release_relative(kf: Keyframe, released: Release) -> SE3:
     ``W_open^-1 W_kf`` (EE frame), applied to the measured pose there, backs off as the person did.
     """
     return released.T_robot_ee @ released.T_robot_ee_demo.inverse() @ kf.T_robot_ee.to_se3()
+
+
+def _retreat_outward(kf: Keyframe, released: Release) -> SE3:
+    """The opened hand moved straight away from the object it let go of, as far as the demonstration moved it.
+
+    Horizontally along the object's axis-to-EE direction, at the EE rotation of the release. Where the hand let
+    go nearer the body than the person did, the demonstrated back-off (``_release_relative``) ran the arm into
+    the torso: at a Hand Over meeting point the right arm found no solution clear of it, stayed with a finger
+    on the cup and, taking another branch for its next keyframe, flung the cup out of the left hand.
+    """
+    distance = float(np.linalg.norm((released.T_robot_ee_demo.inverse() @ kf.T_robot_ee.to_se3()).translation))
+    away = released.T_robot_ee.translation - released.T_robot_object.translation
+    away[2] = 0.0
+    norm = float(np.linalg.norm(away))
+    if norm < 1e-6:
+        return _release_relative(kf, released)
+    return SE3(released.T_robot_ee.rotation, released.T_robot_ee.translation + distance * away / norm)
 
 
 def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tuple[str, SE3] | None,

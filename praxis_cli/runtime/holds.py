@@ -69,7 +69,7 @@ class HoldTracker:
             attempt.put_down[name] = T_ee @ T_ee_object
             kf = grasping_keyframe(schedule, side, k)
             if kf is not None:
-                attempt.released[side] = Release(name, T_ee, kf.T_robot_ee.to_se3(), kf.step)
+                attempt.released[side] = Release(name, T_ee, kf.T_robot_ee.to_se3(), kf.step, T_ee @ T_ee_object)
         attempt.releasing = {}
         for side in schedule.sides:
             if not schedule.hand_closed_after(side, k) and side in attempt.in_hand:

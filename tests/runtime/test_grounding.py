@@ -1,6 +1,7 @@
 """Keyframe targets (runtime/grounding.py): spins on round objects, near reach, clear IK, release-relative."""
 
 import numpy as np
+import pytest
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import IKResult
@@ -18,6 +19,7 @@ from praxis_cli.runtime.grounding import (
     _held_fallbacks,
     _Option,
     _release_relative,
+    _retreat_outward,
 )
 from praxis_cli.runtime.schedule import build_schedule
 from praxis_cli.schema import Keyframe, Pose
@@ -172,15 +174,30 @@ def test_after_letting_go_the_hand_moves_as_demonstrated_from_where_it_opened():
     rng = np.random.default_rng(11)
     for _ in range(20):
         W_open, W_kf, T_open = _random_pose(rng), _random_pose(rng), _random_pose(rng)
-        kf_open = _kf_at(W_open)
-        assert _release_relative(kf_open, Release("cup", T_open, W_open, "hand over")).distance_to(T_open)[0] < 1e-12
-        target = _release_relative(_kf_at(W_kf), Release("cup", T_open, W_open, "hand over"))
+        kf_open, released = _kf_at(W_open), Release("cup", T_open, W_open, "hand over", _random_pose(rng))
+        assert _release_relative(kf_open, released).distance_to(T_open)[0] < 1e-12
+        target = _release_relative(_kf_at(W_kf), released)
         moved_demo, turned_demo = W_kf.distance_to(W_open)
         moved, turned = target.distance_to(T_open)
         assert abs(moved - moved_demo) < 1e-9 and abs(turned - turned_demo) < 1e-9
         local_demo = W_open.rotation.inverse() @ (W_kf.translation - W_open.translation)
         local = T_open.rotation.inverse() @ (target.translation - T_open.translation)
         assert np.allclose(local, local_demo, atol=1e-9)
+
+
+def test_the_outward_retreat_moves_level_and_away_from_the_object_by_the_demonstrated_distance():
+    """The fallback back-off keeps the opened hand's rotation and height and moves it horizontally away from
+    where the object was let go of, as far as the demonstrated motion since the opening."""
+    rng = np.random.default_rng(12)
+    for _ in range(20):
+        W_open, W_kf, T_open, T_object = (_random_pose(rng) for _ in range(4))
+        target = _retreat_outward(_kf_at(W_kf), Release("cup", T_open, W_open, "hand over", T_object))
+        step = target.translation - T_open.translation
+        assert abs(np.linalg.norm(step) - W_kf.distance_to(W_open)[0]) < 1e-9 and abs(step[2]) < 1e-12
+        assert target.rotation.angle_to(T_open.rotation) < 1e-12
+        before = np.linalg.norm((T_open.translation - T_object.translation)[:2])
+        after = np.linalg.norm((target.translation - T_object.translation)[:2])
+        assert after - before == pytest.approx(np.linalg.norm(step))
 
 
 def _kf_at(T_robot_ee: SE3) -> Keyframe:

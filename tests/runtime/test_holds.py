@@ -63,7 +63,8 @@ def test_a_hold_is_kept_when_the_object_was_last_seen_before_the_carry():
 
 
 def test_a_hand_that_let_go_remembers_where_it_opened_until_it_closes_again():
-    """``drop`` at the knot after the opening records the measured EE and that keyframe's demonstrated pose;
+    """``drop`` at the knot after the opening records the measured EE, that keyframe's demonstrated pose and
+    where the object was let go of;
     the next hold of that hand forgets it."""
     schedule = build_schedule(task_skill("pour_water"))
     opening = next(k for k in range(1, len(schedule.knots)) if schedule.hand_closed_after(Side.RIGHT, k - 1)
@@ -73,11 +74,12 @@ def test_a_hand_that_let_go_remembers_where_it_opened_until_it_closes_again():
     tracker.drop(schedule, opening, attempt)
     assert Side.RIGHT in attempt.releasing and not attempt.released
     tracker.drop(schedule, opening + 1, attempt)
-    name, T_open, T_open_demo, step = attempt.released[Side.RIGHT]
+    name, T_open, T_open_demo, step, T_object = attempt.released[Side.RIGHT]
     kf = grasping_keyframe(schedule, Side.RIGHT, opening + 1)
     assert name == "bottle" and step == kf.step and T_open.distance_to(SE3.identity())[0] == 0.0
     assert T_open_demo.distance_to(kf.T_robot_ee.to_se3())[0] == 0.0
     assert np.allclose(attempt.put_down["bottle"].translation, (0.0, 0.0, 0.1))
+    assert np.allclose(T_object.translation, (0.0, 0.0, 0.1))
     closing = next(k for k in range(len(schedule.knots)) if schedule.hand_closed_after(Side.RIGHT, k))
     tracker.loop.estimate = ObjectEstimate(10.0, {"bottle": SE3.identity()}, {"bottle": 10.0})
     attempt.in_hand = {}

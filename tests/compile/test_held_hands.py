@@ -5,6 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from praxis_cli.compile import held_frames as hf
 from praxis_cli.compile import held_hands as hh
 from praxis_cli.geometry import SE3, SO3, Side
 from praxis_cli.perception.hands.track import HandTrack
@@ -66,7 +67,7 @@ def test_a_carry_no_seen_hand_accounts_for_is_completed_on_the_unseen_side():
     right, (a, b) = tracks[Side.RIGHT], held[0].frames
     assert tracks[Side.LEFT] is hands[Side.LEFT]
     assert right.valid[a:b + 1].all() and not right.detected.any()
-    np.testing.assert_allclose(right.confidence[held[0].completed], hh.COMPLETED_CONFIDENCE)
+    np.testing.assert_allclose(right.confidence[held[0].completed], hf.COMPLETED_CONFIDENCE)
     for f in range(a, b + 1):  # the wrist rides with the cup at a fixed grasp
         rel = np.linalg.inv(obs.pose_at("cup", f, 0) if f % 2 == 0 else hh.object_path(obs, "cup", np.array([f]))[0])
         np.testing.assert_allclose(rel @ right.T_camera_wrist[f], held[0].T_object_wrist, atol=1e-9)
@@ -76,7 +77,7 @@ def test_a_carry_no_seen_hand_accounts_for_is_completed_on_the_unseen_side():
     pre = T_RC @ right.T_camera_wrist[before]
     grasp = T_RC @ right.T_camera_wrist[a]
     back = (pre[:3, 3] - grasp[:3, 3]) @ grasp[:3, 2]  # ... from behind the palm
-    assert back == pytest.approx(-hh.PREGRASP_M[0], abs=1e-6)
+    assert back == pytest.approx(-hf.PREGRASP_M[0], abs=1e-6)
     assert not right.valid[: before].any() and not right.valid[held[0].completed[-1] + 1 :].any()
     np.testing.assert_allclose(right.angles_deg[held[0].completed[-1]], OPEN)  # and withdraws open
 
@@ -100,10 +101,10 @@ def test_a_run_the_side_is_seen_holding_right_before_gets_no_reach():
     run = np.arange(50, 60)
     T_co = _cup_path(run)
     grasp = hh.wrap_prior(Side.RIGHT, T_RC @ T_co[0], CUP)
-    frames, poses, angles = hh.completed_frames(run, T_co, grasp, T_RC, DT, reach=False)
-    assert frames[0] == run[0] and len(frames) == len(run) + round(hh.OPEN_S / DT) + round(hh.WITHDRAW_S / DT)
+    frames, poses, angles = hf.completed_frames(run, T_co, grasp, T_RC, DT, reach=False)
+    assert frames[0] == run[0] and len(frames) == len(run) + round(hf.OPEN_S / DT) + round(hf.WITHDRAW_S / DT)
     np.testing.assert_allclose(angles[: len(run)], np.tile(POWER, (len(run), 1)))
-    frames, _, _ = hh.completed_frames(run, T_co, grasp, T_RC, DT, reach=False, withdraw=False)
+    frames, _, _ = hf.completed_frames(run, T_co, grasp, T_RC, DT, reach=False, withdraw=False)
     assert np.array_equal(frames, run)
 
 

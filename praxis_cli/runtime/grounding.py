@@ -171,7 +171,8 @@ class KeyframeTargets:
         if (held is None and released is not None and released.object == anchor.object and released.step == kf.step
                 and not _away_from(anchor, True)):
             candidates[:0] = [(_release_relative(kf, released), ""),
-                              (_retreat_outward(kf, released), "a retreat straight away from the " + released.object)]
+                              *((T, "a retreat straight away from the " + released.object)
+                                for T in _retreats(kf, released))]
         if held is not None and T_centric is not T_wrist:
             held_bounds = self.obstacles.get(held[0])
             round_held = held_bounds is not None and held_bounds.round_about_z
@@ -336,21 +337,28 @@ def _release_relative(kf: Keyframe, released: Release) -> SE3:
     return released.T_robot_ee @ released.T_robot_ee_demo.inverse() @ kf.T_robot_ee.to_se3()
 
 
-def _retreat_outward(kf: Keyframe, released: Release) -> SE3:
+def _retreats(kf: Keyframe, released: Release) -> list[SE3]:
     """The opened hand moved straight away from the object it let go of, as far as the demonstration moved it.
 
-    Horizontally along the object's axis-to-EE direction, at the EE rotation of the release. Where the hand let
-    go nearer the body than the person did, the demonstrated back-off (``_release_relative``) ran the arm into
+    At the EE rotation of the release, level: first along the object's axis-to-EE direction, then along it
+    without its part toward the body (robot -x; straight up where nothing of it is left). Where the hand let go
+    nearer the body than the person did, the demonstrated back-off (``_release_relative``) ran the arm into
     the torso: at a Hand Over meeting point the right arm found no solution clear of it, stayed with a finger
-    on the cup and, taking another branch for its next keyframe, flung the cup out of the left hand.
+    on the cup and, taking another branch for its next keyframe, flung the cup out of the left hand. The wrist
+    of a wrap lies behind the object, so the axis-to-EE direction can lead into the torso as well; the second
+    retreat, sideways, drags a cup still hooked in the fingers, so it comes second.
     """
     distance = float(np.linalg.norm((released.T_robot_ee_demo.inverse() @ kf.T_robot_ee.to_se3()).translation))
     away = released.T_robot_ee.translation - released.T_robot_object.translation
     away[2] = 0.0
-    norm = float(np.linalg.norm(away))
-    if norm < 1e-6:
-        return _release_relative(kf, released)
-    return SE3(released.T_robot_ee.rotation, released.T_robot_ee.translation + distance * away / norm)
+    level = away.copy()
+    level[0] = max(level[0], 0.0)
+    out = []
+    for direction in (away, level):
+        norm = float(np.linalg.norm(direction))
+        unit = direction / norm if norm > 1e-6 else np.array([0.0, 0.0, 1.0])
+        out.append(SE3(released.T_robot_ee.rotation, released.T_robot_ee.translation + distance * unit))
+    return out
 
 
 def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tuple[str, SE3] | None,

@@ -1,7 +1,6 @@
 """Keyframe targets (runtime/grounding.py): spins on round objects, near reach, clear IK, release-relative."""
 
 import numpy as np
-import pytest
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import IKResult
@@ -19,7 +18,7 @@ from praxis_cli.runtime.grounding import (
     _held_fallbacks,
     _Option,
     _release_relative,
-    _retreat_outward,
+    _retreats,
 )
 from praxis_cli.runtime.schedule import build_schedule
 from praxis_cli.schema import Keyframe, Pose
@@ -185,19 +184,30 @@ def test_after_letting_go_the_hand_moves_as_demonstrated_from_where_it_opened():
         assert np.allclose(local, local_demo, atol=1e-9)
 
 
-def test_the_outward_retreat_moves_level_and_away_from_the_object_by_the_demonstrated_distance():
-    """The fallback back-off keeps the opened hand's rotation and height and moves it horizontally away from
-    where the object was let go of, as far as the demonstrated motion since the opening."""
+def test_the_retreats_move_level_away_from_the_object_the_second_never_toward_the_body():
+    """The fallback back-offs keep the opened hand's rotation and height and move it horizontally away from
+    where the object was let go of, as far as the demonstrated motion since the opening; the second does not
+    move toward the body (robot -x), and with nothing of that direction left it goes straight up."""
     rng = np.random.default_rng(12)
-    for _ in range(20):
+    for _ in range(50):
         W_open, W_kf, T_open, T_object = (_random_pose(rng) for _ in range(4))
-        target = _retreat_outward(_kf_at(W_kf), Release("cup", T_open, W_open, "hand over", T_object))
-        step = target.translation - T_open.translation
-        assert abs(np.linalg.norm(step) - W_kf.distance_to(W_open)[0]) < 1e-9 and abs(step[2]) < 1e-12
-        assert target.rotation.angle_to(T_open.rotation) < 1e-12
-        before = np.linalg.norm((T_open.translation - T_object.translation)[:2])
-        after = np.linalg.norm((target.translation - T_object.translation)[:2])
-        assert after - before == pytest.approx(np.linalg.norm(step))
+        released = Release("cup", T_open, W_open, "hand over", T_object)
+        retreats = _retreats(_kf_at(W_kf), released)
+        assert len(retreats) == 2
+        for target in retreats:
+            step = target.translation - T_open.translation
+            assert abs(np.linalg.norm(step) - W_kf.distance_to(W_open)[0]) < 1e-9 and abs(step[2]) < 1e-12
+            assert target.rotation.angle_to(T_open.rotation) < 1e-12
+            before = np.linalg.norm((T_open.translation - T_object.translation)[:2])
+            assert np.linalg.norm((target.translation - T_object.translation)[:2]) > before
+        assert retreats[1].translation[0] >= T_open.translation[0]
+        away = (T_open.translation - T_object.translation)[:2]
+        step = (retreats[0].translation - T_open.translation)[:2]
+        assert abs(away[0] * step[1] - away[1] * step[0]) < 1e-9  # along the object's axis-to-EE direction
+    T_open = SE3.from_translation((0.3, 0.0, 0.2))
+    behind = Release("cup", T_open, SE3.identity(), "hand over", SE3.from_translation((0.4, 0.0, 0.1)))
+    up = _retreats(_kf_at(SE3.from_translation((0.0, 0.0, 0.05))), behind)[1]
+    assert np.allclose(up.translation, (0.3, 0.0, 0.25))
 
 
 def _kf_at(T_robot_ee: SE3) -> Keyframe:

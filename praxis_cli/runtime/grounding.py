@@ -17,13 +17,14 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side, interpolate
 from praxis_cli.kinematics import ArmKinematics, IKResult
-from praxis_cli.runtime.attempt import AttemptState, Release
+from praxis_cli.runtime.attempt import AttemptState
 from praxis_cli.runtime.branches import BranchResult, ClearArmIK
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grasp_mapping import grasp_relation, mapped_target, opening_start
 from praxis_cli.runtime.loop import ControlLoop
 from praxis_cli.runtime.regrounding import Anchor, align_spin
+from praxis_cli.runtime.retreat import release_relative, retreats
 from praxis_cli.runtime.safety import stale
 from praxis_cli.runtime.schedule import Schedule, interpolate_targets
 from praxis_cli.schema import Keyframe
@@ -170,9 +171,9 @@ class KeyframeTargets:
         released = attempt.released.get(side)
         if (held is None and released is not None and released.object == anchor.object and released.step == kf.step
                 and not _away_from(anchor, True)):
-            candidates[:0] = [(_release_relative(kf, released), ""),
+            candidates[:0] = [(release_relative(kf, released), ""),
                               *((T, "a retreat straight away from the " + released.object)
-                                for T in _retreats(kf, released))]
+                                for T in retreats(kf, released, self.obstacles.get(released.object), str(side)))]
         if held is not None and T_centric is not T_wrist:
             held_bounds = self.obstacles.get(held[0])
             round_held = held_bounds is not None and held_bounds.round_about_z
@@ -323,42 +324,6 @@ def _implied_anchor(T_carried: SE3, keyframes: list[Keyframe], name: str, anchor
     if anchor_index == i or demo_i is None or demo_anchor is None:
         return T_carried
     return T_carried @ demo_i.to_se3().inverse() @ demo_anchor.to_se3()
-
-
-def _release_relative(kf: Keyframe, released: Release) -> SE3:
-    """Keyframe ``kf``'s EE target as the demonstrated motion from where the hand let go of the object.
-
-    The Revo2 held the object elsewhere in the hand than the person did (deeper along the fingers, turned), so
-    the hand, once open, is not where the person's relation to the object puts it. Re-grounded on that relation,
-    the opened right hand moved 6 cm sideways at a Hand Over meeting point and pulled the cup out of the left
-    hand that had just taken it. The motion from the demonstrated pose where the hand had opened,
-    ``W_open^-1 W_kf`` (EE frame), applied to the measured pose there, backs off as the person did.
-    """
-    return released.T_robot_ee @ released.T_robot_ee_demo.inverse() @ kf.T_robot_ee.to_se3()
-
-
-def _retreats(kf: Keyframe, released: Release) -> list[SE3]:
-    """The opened hand moved straight away from the object it let go of, as far as the demonstration moved it.
-
-    At the EE rotation of the release, level: first along the object's axis-to-EE direction, then along it
-    without its part toward the body (robot -x; straight up where nothing of it is left). Where the hand let go
-    nearer the body than the person did, the demonstrated back-off (``_release_relative``) ran the arm into
-    the torso: at a Hand Over meeting point the right arm found no solution clear of it, stayed with a finger
-    on the cup and, taking another branch for its next keyframe, flung the cup out of the left hand. The wrist
-    of a wrap lies behind the object, so the axis-to-EE direction can lead into the torso as well; the second
-    retreat, sideways, drags a cup still hooked in the fingers, so it comes second.
-    """
-    distance = float(np.linalg.norm((released.T_robot_ee_demo.inverse() @ kf.T_robot_ee.to_se3()).translation))
-    away = released.T_robot_ee.translation - released.T_robot_object.translation
-    away[2] = 0.0
-    level = away.copy()
-    level[0] = max(level[0], 0.0)
-    out = []
-    for direction in (away, level):
-        norm = float(np.linalg.norm(direction))
-        unit = direction / norm if norm > 1e-6 else np.array([0.0, 0.0, 1.0])
-        out.append(SE3(released.T_robot_ee.rotation, released.T_robot_ee.translation + distance * unit))
-    return out
 
 
 def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tuple[str, SE3] | None,

@@ -173,7 +173,7 @@ class KeyframeTargets:
                 and not _away_from(anchor, True)):
             candidates[:0] = [(release_relative(kf, released), ""),
                               *((T, "a retreat straight away from the " + released.object)
-                                for T in retreats(kf, released, self.obstacles.get(released.object), str(side)))]
+                                for T in retreats(kf, released))]
         if held is not None and T_centric is not T_wrist:
             held_bounds = self.obstacles.get(held[0])
             round_held = held_bounds is not None and held_bounds.round_about_z

@@ -12,15 +12,7 @@ import numpy as np
 
 from praxis_cli.geometry import SE3
 from praxis_cli.runtime.attempt import Release
-from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
 from praxis_cli.schema import Keyframe
-
-RETREAT_CLEARANCE_M = 0.01
-"""Least clearance of the open hand from the object it let go of at the end of a retreat [m]."""
-RETREAT_STEP_M = 0.02
-"""Spacing of the retreat lengths tried for that clearance [m]."""
-RETREAT_MAX_M = 0.16
-"""Longest retreat tried for it [m]."""
 
 
 def release_relative(kf: Keyframe, released: Release) -> SE3:
@@ -34,22 +26,20 @@ def release_relative(kf: Keyframe, released: Release) -> SE3:
     return released.T_robot_ee @ released.T_robot_ee_demo.inverse() @ kf.T_robot_ee.to_se3()
 
 
-def retreats(kf: Keyframe, released: Release, bounds: ObjectBounds | None = None, side: str = "right") -> list[SE3]:
+def retreats(kf: Keyframe, released: Release) -> list[SE3]:
     """The opened hand moved straight away from the object it let go of.
 
     At the EE rotation of the release, level: first along the object's axis-to-EE direction, then along it
-    without its part toward the body (robot -x; straight up where nothing of it is left). As far as the
-    demonstration moved the hand since the opening, and at least until the open hand clears the object
-    (``RETREAT_CLEARANCE_M``, where the object's ``bounds`` are given; ``side``: the hand), up to
-    ``RETREAT_MAX_M``.
+    without its part toward the body (robot -x; straight up where nothing of it is left); as far as the
+    demonstration moved the hand since the opening.
 
     Where the hand let go nearer the body than the person did, the demonstrated back-off ran the arm into the
     torso: at a Hand Over meeting point the right arm found no solution clear of it, stayed with a finger on
     the cup and, taking another branch for its next keyframe, flung the cup out of the left hand. The wrist of
     a wrap lies behind the object, so the axis-to-EE direction can lead into the torso as well; the sideways
-    retreat drags a cup still hooked in the fingers, so it comes second. A retreat of the demonstrated few
-    centimetres left the fingers of a hand that had put the cup on the tray around it, and the hand, rising
-    to its next keyframe, knocked it over.
+    retreat drags a cup still hooked in the fingers, so it comes second. (Going on until the open hand
+    cleared the cup, up to 16 cm, took the retreat where the held cup's turn about its axis had served, and
+    Hand Over lost its place in 10 more of 27 random layouts.)
     """
     distance = float(np.linalg.norm((released.T_robot_ee_demo.inverse() @ kf.T_robot_ee.to_se3()).translation))
     away = released.T_robot_ee.translation - released.T_robot_object.translation
@@ -60,21 +50,8 @@ def retreats(kf: Keyframe, released: Release, bounds: ObjectBounds | None = None
     for direction in (away, level):
         norm = float(np.linalg.norm(direction))
         unit = direction / norm if norm > 1e-6 else np.array([0.0, 0.0, 1.0])
-        length = max(distance, _clearing_length(released, unit, bounds, side))
-        out.append(SE3(released.T_robot_ee.rotation, released.T_robot_ee.translation + length * unit))
+        out.append(SE3(released.T_robot_ee.rotation, released.T_robot_ee.translation + distance * unit))
     return out
 
 
-def _clearing_length(released: Release, unit: np.ndarray, bounds: ObjectBounds | None, side: str) -> float:
-    """The shortest move along ``unit`` (3,) after which ``side``'s open hand clears the released object [m]."""
-    if bounds is None:
-        return 0.0
-    objects = {released.object: (released.T_robot_object, bounds)}
-    for length in np.arange(0.0, RETREAT_MAX_M + 1e-9, RETREAT_STEP_M):
-        T = SE3(released.T_robot_ee.rotation, released.T_robot_ee.translation + length * unit)
-        if hand_clearance(T, objects, side)[0] >= RETREAT_CLEARANCE_M:
-            return float(length)
-    return RETREAT_MAX_M
-
-
-__all__ = ["RETREAT_CLEARANCE_M", "RETREAT_MAX_M", "RETREAT_STEP_M", "release_relative", "retreats"]
+__all__ = ["release_relative", "retreats"]

@@ -54,10 +54,7 @@ class ViaPlanner:
                 thumb_aux_units: float) -> tuple[tuple[np.ndarray, ...] | None, float, str]:
         """An empty hand's vias over its target when its segment would pass too close to an object.
 
-        Too close to an object: within ``TRANSIT_CLEARANCE_M`` of it, or within the clearance from it that the
-        target or the start has if that is less (no route does better than its own ends). A hand that has
-        just put a cup on a tray starts inside the tray's bound; measured against 3 cm from every object,
-        every route failed on the tray at its start, and the hand went straight on, through the cup.
+        Too close: within ``TRANSIT_CLEARANCE_M``, or within the target's own clearance if that is less.
 
         Returns:
             The via postures in order (None: no routing needed or none found), the direct segment's clearance
@@ -65,17 +62,17 @@ class ViaPlanner:
         """
         if not objects or not self.far(side, q_now, q_target):
             return None, np.inf, ""
-        ends = [_clearances(self.kin.forward(q, str(side)), objects, str(side), thumb_aux_units)
-                for q in (q_now, q_target)]
-        needs = {n: min(TRANSIT_CLEARANCE_M, ends[0][n] - 1e-3, ends[1][n] - 1e-3) for n in objects}
-        margin, name, clearance = self._route_margin(side, (q_now, q_target), objects, needs, thumb_aux_units)
-        if margin >= 0.0:
+        at_target = hand_clearance(self.kin.forward(q_target, str(side)), objects, str(side), thumb_aux_units)[0]
+        need = min(TRANSIT_CLEARANCE_M, at_target - 1e-3)
+        clearance, name = segment_clearance(self.kin, str(side), q_now, q_target, objects,
+                                            thumb_aux_units=thumb_aux_units)
+        if clearance >= need:
             return None, clearance, ""
-        return self._clearing(side, q_now, q_target, objects, needs, thumb_aux_units), clearance, name
+        return self._clearing(side, q_now, q_target, objects, need, thumb_aux_units), clearance, name
 
-    def _clearing(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects: Objects, needs: Mapping[str, float],
+    def _clearing(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects: Objects, need: float,
                   aux: float) -> tuple[np.ndarray, ...] | None:
-        """The lowest route over ``q1`` whose legs keep each object's ``needs`` [m].
+        """The lowest route over ``q1`` whose legs keep ``need`` [m].
 
         At each of ``TRANSIT_LIFTS_M`` in turn: the posture over ``q1``, else the posture over ``q0`` at the same
         height followed by it (rise, cross, descend).
@@ -91,28 +88,14 @@ class ViaPlanner:
             if qu is not None:
                 routes.append((qu, qv))
             for route in routes:
-                if self._route_margin(side, (q0, *route, q1), objects, needs, aux)[0] >= 0.0:
+                if self._route_clearance(side, (q0, *route, q1), objects, aux) >= need:
                     return route
         return None
 
-    def _route_margin(self, side: Side, postures: tuple[np.ndarray, ...], objects: Objects,
-                      needs: Mapping[str, float], aux: float) -> tuple[float, str, float]:
-        """The least margin over the objects' ``needs`` along the legs between consecutive ``postures``.
-
-        Returns:
-            (margin [m], that object, its clearance there [m]).
-        """
-        worst = (np.inf, "", np.inf)
-        for name, item in objects.items():
-            clearance = min(segment_clearance(self.kin, str(side), a, b, {name: item}, thumb_aux_units=aux)[0]
-                            for a, b in zip(postures[:-1], postures[1:], strict=True))
-            worst = min(worst, (clearance - needs[name], name, clearance))
-        return worst
-
-
-def _clearances(T_robot_ee: SE3, objects: Objects, side: str, aux: float) -> dict[str, float]:
-    """Object name -> clearance [m] of the open hand at ``T_robot_ee`` from it."""
-    return {n: hand_clearance(T_robot_ee, {n: item}, side, aux)[0] for n, item in objects.items()}
+    def _route_clearance(self, side: Side, postures: tuple[np.ndarray, ...], objects: Objects, aux: float) -> float:
+        """Least clearance [m] of the open hand along the joint-space legs between consecutive ``postures``."""
+        return min(segment_clearance(self.kin, str(side), a, b, objects, thumb_aux_units=aux)[0]
+                   for a, b in zip(postures[:-1], postures[1:], strict=True))
 
 
 __all__ = ["ENTRY_LIFT_M", "FAR_M", "TRANSIT_CLEARANCE_M", "TRANSIT_LIFTS_M", "ViaPlanner"]

@@ -4,8 +4,7 @@ import numpy as np
 
 from praxis_cli.geometry import SE3
 from praxis_cli.runtime.attempt import Release
-from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
-from praxis_cli.runtime.retreat import RETREAT_CLEARANCE_M, release_relative, retreats
+from praxis_cli.runtime.retreat import release_relative, retreats
 from praxis_cli.schema import Keyframe, Pose
 
 
@@ -55,19 +54,6 @@ def test_the_retreats_move_level_away_from_the_object_the_second_never_toward_th
     behind = Release("cup", T_open, SE3.identity(), "hand over", SE3.from_translation((0.4, 0.0, 0.1)))
     up = retreats(_kf_at(SE3.from_translation((0.0, 0.0, 0.05))), behind)[1]
     assert np.allclose(up.translation, (0.3, 0.0, 0.25))
-
-
-def test_a_retreat_goes_on_until_the_open_hand_clears_the_object_it_let_go_of():
-    """Where the demonstrated back-off is shorter than the way out, the retreat goes as far as the open hand
-    needs to keep its clearance from the object (a cup 8 cm across, the hand's fingers around it)."""
-    cup = ObjectBounds(radius_m=0.04, z_min_m=0.0, z_max_m=0.1)
-    T_cup = SE3.from_translation((0.4, 0.0, 0.0))
-    T_open = SE3.from_rpy_xyz((0.0, 0.0, 0.0), (0.36, -0.07, 0.05))  # fingers along +x, beside the cup
-    released = Release("cup", T_open, T_open, "place cup", T_cup)
-    near = _kf_at(T_open @ SE3.from_translation((-0.01, 0.0, 0.0)))
-    for target in retreats(near, released, cup, "right"):
-        assert hand_clearance(target, {"cup": (T_cup, cup)}, "right")[0] >= RETREAT_CLEARANCE_M
-    assert hand_clearance(retreats(near, released)[0], {"cup": (T_cup, cup)}, "right")[0] < RETREAT_CLEARANCE_M
 
 
 def _kf_at(T_robot_ee: SE3) -> Keyframe:

@@ -17,7 +17,7 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side, interpolate
 from praxis_cli.kinematics import ArmKinematics, IKResult
-from praxis_cli.runtime.attempt import AttemptState
+from praxis_cli.runtime.attempt import AttemptState, Release
 from praxis_cli.runtime.branches import BranchResult, ClearArmIK
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
@@ -115,6 +115,9 @@ class KeyframeTargets:
                         f"({side} keyframe {i}, {kf.step})")
             options = self._options(schedule, side, i, attempt, T_object)
         chosen, tried = self._choose(options, side, q0)
+        released = _released_from(attempt, side, kf, anchor)
+        if (chosen is None or not chosen.result.clear) and released is not None:
+            chosen, tried = self._retreat(chosen, tried, kf, released, side, q0)
         if chosen is not None:
             self._log_choice(chosen, side, i, kf.step, (side, anchor.object or ""), attempt)
         result = chosen.result.ik if chosen is not None else self._near_reach(tried, side, i, kf.step)
@@ -124,6 +127,21 @@ class KeyframeTargets:
                     f"{1000 * first.position_error_m:.0f} mm / {np.rad2deg(first.rotation_error_rad):.0f} deg off")
         attempt.solved[side][i] = np.array(result.q)
         return ""
+
+    def _retreat(self, chosen: _Chosen | None, tried: list[IKResult], kf: Keyframe, released: Release, side: Side,
+                 q0: np.ndarray) -> tuple[_Chosen | None, list[IKResult]]:
+        """The level retreat from what the hand let go of where no other target is clear of the body.
+
+        ``retreat.retreats``' second, sideways; without a clear one, ``chosen`` stands. Last, so that it takes
+        over only where the arm would otherwise go into the torso or nowhere: tried right after the first
+        retreat, it came before the held cup turned about its axis, which had served, and Hand Over lost its
+        place at layouts that had completed.
+        """
+        options = [_Option(retreats(kf, released)[1], "a retreat sideways from the " + released.object, None)]
+        alternative, more = self._choose(options, side, q0)
+        if alternative is not None and alternative.result.clear:
+            return alternative, tried + more
+        return chosen, tried + more
 
     def _near_reach(self, tried: list[IKResult], side: Side, i: int, step: str) -> IKResult | None:
         """The closest of the unconverged solutions if it lies within the configured reach slack, else None.
@@ -168,12 +186,10 @@ class KeyframeTargets:
         held = attempt.hold(side)
         T_centric = _through_held_object(kf, anchor, T_object, held, T_wrist)
         candidates = [(T_centric, "")]
-        released = attempt.released.get(side)
-        if (held is None and released is not None and released.object == anchor.object and released.step == kf.step
-                and not _away_from(anchor, True)):
+        released = _released_from(attempt, side, kf, anchor)
+        if released is not None:
             candidates[:0] = [(release_relative(kf, released), ""),
-                              *((T, "a retreat straight away from the " + released.object)
-                                for T in retreats(kf, released))]
+                              (retreats(kf, released)[0], "a retreat straight away from the " + released.object)]
         if held is not None and T_centric is not T_wrist:
             held_bounds = self.obstacles.get(held[0])
             round_held = held_bounds is not None and held_bounds.round_about_z
@@ -372,6 +388,15 @@ def _held_fallbacks(T_centric: SE3, held: tuple[str, SE3], T_wrist: SE3,
         out.append((T, f"{name} tilted {share:.0%} of the way to the wrist path "
                        f"({np.rad2deg(share * T_centric.rotation.angle_to(T_wrist.rotation)):.0f} deg)"))
     return out
+
+
+def _released_from(attempt: AttemptState, side: Side, kf: Keyframe, anchor: Anchor) -> Release | None:
+    """Where ``side``'s empty hand let go of keyframe ``kf``'s object in its step, if ``kf`` is near it, else None."""
+    released = attempt.released.get(side)
+    if (attempt.hold(side) is None and released is not None and released.object == anchor.object
+            and released.step == kf.step and not _away_from(anchor, True)):
+        return released
+    return None
 
 
 def _away_from(anchor: Anchor, empty_hand: bool) -> bool:

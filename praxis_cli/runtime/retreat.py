@@ -49,8 +49,8 @@ def retreats(kf: Keyframe, released: Release) -> list[SE3]:
     out = []
     for direction in (away, level):
         norm = float(np.linalg.norm(direction))
-        unit = direction / norm if norm > 1e-6 else np.array([0.0, 0.0, 1.0])
-        out.append(SE3(released.T_robot_ee.rotation, released.T_robot_ee.translation + distance * unit))
+        step = distance * direction / norm if norm > 1e-6 else np.array([0.0, 0.0, distance])
+        out.append(SE3(released.T_robot_ee.rotation, released.T_robot_ee.translation + step))
     return out
 
 

@@ -75,7 +75,7 @@ class AttemptState:
             stays hidden afterwards.
         released: Side -> where a hand that let go of an object opened (``Release``), until it closes again: its
             keyframes of that step near the object follow the demonstrated motion from there
-            (``grounding._release_relative``).
+            (``retreat.release_relative``).
         knot_ee: Side -> EE target of the knot being planned (for objects the other hand carries).
         spins: (side, round object) -> the turn about the object's axis [rad] that side's keyframes on it are
             re-grounded with (``grounding.KeyframeTargets._spins``).

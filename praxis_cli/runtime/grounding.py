@@ -15,13 +15,14 @@ from typing import NamedTuple
 
 import numpy as np
 
-from praxis_cli.geometry import SE3, Side, interpolate
+from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics, IKResult
 from praxis_cli.runtime.attempt import AttemptState, Release
 from praxis_cli.runtime.branches import BranchResult, ClearArmIK
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grasp_mapping import grasp_relation, mapped_target, opening_start
+from praxis_cli.runtime.held_targets import held_fallbacks, implied_anchor, through_held_object
 from praxis_cli.runtime.loop import ControlLoop
 from praxis_cli.runtime.regrounding import Anchor, align_spin
 from praxis_cli.runtime.retreat import release_relative, retreats
@@ -31,10 +32,6 @@ from praxis_cli.schema import Keyframe
 
 SPIN_TRIES_DEG = (15, -15, 30, -30, 45, -45, 60, -60, 90, -90)
 """Turns about a round object's axis tried for a keyframe out of reach at the demonstrated spin [deg]."""
-HELD_SPINS_DEG = (15, -15, 30, -30, 45, -45)
-"""Turns about a held round object's axis tried when the object-centric target is out of reach [deg]."""
-HELD_TILT_SHARES = (0.25, 0.5)
-"""Shares of the way from the object-centric wrist rotation to the wrist path's tried after those."""
 AWAY_M = 0.15
 """An open hand farther than this from its reference object is waiting, not interacting with it [m]."""
 OCCLUDER_M = 0.2
@@ -184,7 +181,7 @@ class KeyframeTargets:
                                 self.config.wrap_shift_m, self.config.wrap_clearance_m,
                                 None if bounds is None else (T_object, bounds))
         held = attempt.hold(side)
-        T_centric = _through_held_object(kf, anchor, T_object, held, T_wrist)
+        T_centric = through_held_object(kf, anchor, T_object, held, T_wrist)
         candidates = [(T_centric, "")]
         released = _released_from(attempt, side, kf, anchor)
         if released is not None:
@@ -193,7 +190,7 @@ class KeyframeTargets:
         if held is not None and T_centric is not T_wrist:
             held_bounds = self.obstacles.get(held[0])
             round_held = held_bounds is not None and held_bounds.round_about_z
-            candidates += _held_fallbacks(T_centric, held, T_wrist, round_held)
+            candidates += held_fallbacks(T_centric, held, T_wrist, round_held)
         candidates.append((T_wrist, "" if T_centric is T_wrist else "the wrist's demonstrated path"))
         if _away_from(anchor, held is None):
             candidates.append((kf.T_robot_ee.to_se3(), "the demonstrated waiting pose"))
@@ -257,7 +254,7 @@ class KeyframeTargets:
         other = side.other
         held = attempt.in_hand.get(other)
         if held is not None and held[0] == name and other in attempt.knot_ee:
-            return _implied_anchor(attempt.knot_ee[other] @ held[1], schedule.keyframes[side], name, anchor_index, i)
+            return implied_anchor(attempt.knot_ee[other] @ held[1], schedule.keyframes[side], name, anchor_index, i)
         return self._object_pose(side, name, anchor_index, i, attempt, store, schedule)
 
     def _object_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
@@ -328,68 +325,6 @@ class KeyframeTargets:
         return align_spin(T_robot_object, demo.to_se3())
 
 
-def _implied_anchor(T_carried: SE3, keyframes: list[Keyframe], name: str, anchor_index: int, i: int) -> SE3:
-    """The anchoring pose of ``name`` for keyframe ``i`` implied by its pose ``T_carried`` at keyframe ``i``.
-
-    Keyframe ``i``'s ``ΔT`` is relative to the object's demonstrated pose at ``anchor_index`` (where it last
-    rested); the other hand carries it meanwhile. Re-grounded directly on the carried pose, the target moved by
-    the whole demonstrated carry: a Hand Over left-hand approach over the meeting point came out 33 cm above it.
-    So the carried pose is taken back to the anchor by the demonstrated motion between the two keyframes.
-    """
-    demo_i, demo_anchor = keyframes[i].object_poses.get(name), keyframes[anchor_index].object_poses.get(name)
-    if anchor_index == i or demo_i is None or demo_anchor is None:
-        return T_carried
-    return T_carried @ demo_i.to_se3().inverse() @ demo_anchor.to_se3()
-
-
-def _through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tuple[str, SE3] | None,
-                         T_target: SE3) -> SE3:
-    """The EE target that puts the held object where the demonstration had it (object-centric replay).
-
-    The Revo2 holds an object elsewhere in the hand than the demonstrating person (deeper along the fingers,
-    at another roll): replaying the wrist's path would carry the object off the demonstrated path by that
-    difference. With the measured grasp ``T_ee_object`` the target becomes
-    ``T̂_reference (T_robot_reference^-1 T_robot_held)_demo T_ee_held^-1``. Without a hold, or when the keyframe
-    does not show the held object, the wrist target stays as re-grounded.
-    """
-    if held is None:
-        return T_target
-    name, T_ee_held = held
-    demo_held, demo_ref = kf.object_poses.get(name), kf.object_poses.get(anchor.object or "")
-    if demo_held is None:
-        return T_target
-    if anchor.object == name:
-        demo_ref = None  # the held object's own keyframes are anchored on its resting pose
-    T_robot_ref = (demo_ref.to_se3() if demo_ref is not None
-                   else kf.T_robot_ee.to_se3() @ anchor.T_object_ee.inverse())
-    return T_reference @ T_robot_ref.inverse() @ demo_held.to_se3() @ T_ee_held.inverse()
-
-
-def _held_fallbacks(T_centric: SE3, held: tuple[str, SE3], T_wrist: SE3,
-                    round_held: bool) -> list[tuple[SE3, str]]:
-    """EE targets that still bring the held object to its demonstrated place, for when ``T_centric`` is not reachable.
-
-    The Revo2's grasp slips and turns during a carry (Pour Water's bottle: about 20 deg over a pour), so the
-    object-centric target can demand a wrist turn beyond the arm's limits; the wrist's demonstrated path
-    would then put the object down tilted by the whole slip (60 deg over, and it falls). In order: a round
-    object turned about its own axis (``HELD_SPINS_DEG``; it stands the same at any spin), then the wrist
-    rotation moved part of the way (``HELD_TILT_SHARES``) toward the wrist path's, with the EE placed so that
-    the object's origin still lands where it was demonstrated.
-    """
-    name, T_ee_held = held
-    T_goal = T_centric @ T_ee_held
-    out: list[tuple[SE3, str]] = []
-    if round_held:
-        out += [(T_goal @ SE3.from_rpy_xyz((0.0, 0.0, np.deg2rad(d)), (0.0, 0.0, 0.0)) @ T_ee_held.inverse(),
-                 f"{name} turned {d} deg about its axis") for d in HELD_SPINS_DEG]
-    for share in HELD_TILT_SHARES:
-        R = interpolate(T_centric, T_wrist, share).rotation
-        T = SE3(R, T_goal.translation - R @ T_ee_held.translation)
-        out.append((T, f"{name} tilted {share:.0%} of the way to the wrist path "
-                       f"({np.rad2deg(share * T_centric.rotation.angle_to(T_wrist.rotation)):.0f} deg)"))
-    return out
-
-
 def _released_from(attempt: AttemptState, side: Side, kf: Keyframe, anchor: Anchor) -> Release | None:
     """Where ``side``'s empty hand let go of keyframe ``kf``'s object in its step, if ``kf`` is near it, else None."""
     released = attempt.released.get(side)
@@ -446,4 +381,4 @@ def _previous(solved: dict[int, np.ndarray], i: int, waited: dict[int, np.ndarra
     return (waited or {}).get(j, solved[j])
 
 
-__all__ = ["AWAY_M", "HELD_SPINS_DEG", "HELD_TILT_SHARES", "OCCLUDER_M", "SPIN_TRIES_DEG", "KeyframeTargets"]
+__all__ = ["AWAY_M", "OCCLUDER_M", "SPIN_TRIES_DEG", "KeyframeTargets"]

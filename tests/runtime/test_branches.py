@@ -7,7 +7,7 @@ from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.runtime.branches import ClearArmIK
 from praxis_cli.runtime.config import RunConfig
-from praxis_cli.runtime.grounding import _implied_anchor
+from praxis_cli.runtime.held_targets import implied_anchor
 from praxis_cli.runtime.regrounding import anchors, relative_pose
 from praxis_cli.schema import Keyframe, Pose
 
@@ -77,7 +77,7 @@ def test_a_keyframe_on_an_object_the_other_hand_carries_follows_the_carried_pose
     anchor = anchors(kfs)[1]
     assert anchor.anchor_index == 0  # the cup moved between the two keyframes
     for T_carried in (T_meet, SE3.from_rpy_xyz((0.1, -0.05, 0.5), (0.33, 0.01, 0.12))):
-        target = _implied_anchor(T_carried, kfs, "cup", anchor.anchor_index, 1) @ anchor.T_object_ee
+        target = implied_anchor(T_carried, kfs, "cup", anchor.anchor_index, 1) @ anchor.T_object_ee
         expected = T_carried @ relative_pose(T_meet, T_take)
         moved_m, turned_rad = target.distance_to(expected)
         assert moved_m < 1e-9 and turned_rad < 1e-9

@@ -9,15 +9,8 @@ from praxis_cli.runtime.attempt import AttemptState
 from praxis_cli.runtime.branches import BranchResult
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
-from praxis_cli.runtime.grounding import (
-    CLEAR_SEARCH_LIMIT,
-    HELD_SPINS_DEG,
-    HELD_TILT_SHARES,
-    SPIN_TRIES_DEG,
-    KeyframeTargets,
-    _held_fallbacks,
-    _Option,
-)
+from praxis_cli.runtime.grounding import CLEAR_SEARCH_LIMIT, SPIN_TRIES_DEG, KeyframeTargets, _Option
+from praxis_cli.runtime.held_targets import HELD_SPINS_DEG, HELD_TILT_SHARES, held_fallbacks
 from praxis_cli.runtime.schedule import build_schedule
 from tests.runtime.fakes import task_skill
 
@@ -79,7 +72,7 @@ def test_every_held_object_fallback_still_brings_the_object_to_its_place():
     for _ in range(20):
         T_centric, T_wrist, T_ee_held = _random_pose(rng), _random_pose(rng), _random_pose(rng)
         goal = T_centric @ T_ee_held
-        out = _held_fallbacks(T_centric, ("bottle", T_ee_held), T_wrist, round_held=True)
+        out = held_fallbacks(T_centric, ("bottle", T_ee_held), T_wrist, round_held=True)
         assert len(out) == len(HELD_SPINS_DEG) + len(HELD_TILT_SHARES)
         for T, note in out:
             placed = T @ T_ee_held
@@ -90,7 +83,7 @@ def test_every_held_object_fallback_still_brings_the_object_to_its_place():
         full = T_centric.rotation.angle_to(T_wrist.rotation)
         for (T, _), share in zip(out[len(HELD_SPINS_DEG):], HELD_TILT_SHARES, strict=True):
             assert np.isclose(T.rotation.angle_to(T_centric.rotation), share * full, atol=1e-6)
-    shaped = _held_fallbacks(T_centric, ("box", T_ee_held), T_wrist, round_held=False)
+    shaped = held_fallbacks(T_centric, ("box", T_ee_held), T_wrist, round_held=False)
     assert len(shaped) == len(HELD_TILT_SHARES)
 
 

@@ -1,0 +1,84 @@
+"""EE targets through the object a hand holds: object-centric replay of a carry and its fallbacks.
+
+A hand holding an object puts *the object* where the demonstration had it (:func:`through_held_object`);
+where that is out of reach, :func:`held_fallbacks` keeps the object's place at another spin or tilt. The
+other hand's keyframes anchored on a carried object are re-grounded on the anchoring pose its carried pose
+implies (:func:`implied_anchor`). Used by ``grounding.KeyframeTargets``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from praxis_cli.geometry import SE3, interpolate
+from praxis_cli.runtime.regrounding import Anchor
+from praxis_cli.schema import Keyframe
+
+HELD_SPINS_DEG = (15, -15, 30, -30, 45, -45)
+"""Turns about a held round object's axis tried when the object-centric target is out of reach [deg]."""
+HELD_TILT_SHARES = (0.25, 0.5)
+"""Shares of the way from the object-centric wrist rotation to the wrist path's tried after those."""
+
+def implied_anchor(T_carried: SE3, keyframes: list[Keyframe], name: str, anchor_index: int, i: int) -> SE3:
+    """The anchoring pose of ``name`` for keyframe ``i`` implied by its pose ``T_carried`` at keyframe ``i``.
+
+    Keyframe ``i``'s ``ΔT`` is relative to the object's demonstrated pose at ``anchor_index`` (where it last
+    rested); the other hand carries it meanwhile. Re-grounded directly on the carried pose, the target moved by
+    the whole demonstrated carry: a Hand Over left-hand approach over the meeting point came out 33 cm above it.
+    So the carried pose is taken back to the anchor by the demonstrated motion between the two keyframes.
+    """
+    demo_i, demo_anchor = keyframes[i].object_poses.get(name), keyframes[anchor_index].object_poses.get(name)
+    if anchor_index == i or demo_i is None or demo_anchor is None:
+        return T_carried
+    return T_carried @ demo_i.to_se3().inverse() @ demo_anchor.to_se3()
+
+
+def through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tuple[str, SE3] | None,
+                         T_target: SE3) -> SE3:
+    """The EE target that puts the held object where the demonstration had it (object-centric replay).
+
+    The Revo2 holds an object elsewhere in the hand than the demonstrating person (deeper along the fingers,
+    at another roll): replaying the wrist's path would carry the object off the demonstrated path by that
+    difference. With the measured grasp ``T_ee_object`` the target becomes
+    ``T̂_reference (T_robot_reference^-1 T_robot_held)_demo T_ee_held^-1``. Without a hold, or when the keyframe
+    does not show the held object, the wrist target stays as re-grounded.
+    """
+    if held is None:
+        return T_target
+    name, T_ee_held = held
+    demo_held, demo_ref = kf.object_poses.get(name), kf.object_poses.get(anchor.object or "")
+    if demo_held is None:
+        return T_target
+    if anchor.object == name:
+        demo_ref = None  # the held object's own keyframes are anchored on its resting pose
+    T_robot_ref = (demo_ref.to_se3() if demo_ref is not None
+                   else kf.T_robot_ee.to_se3() @ anchor.T_object_ee.inverse())
+    return T_reference @ T_robot_ref.inverse() @ demo_held.to_se3() @ T_ee_held.inverse()
+
+
+def held_fallbacks(T_centric: SE3, held: tuple[str, SE3], T_wrist: SE3,
+                    round_held: bool) -> list[tuple[SE3, str]]:
+    """EE targets that still bring the held object to its demonstrated place, for when ``T_centric`` is not reachable.
+
+    The Revo2's grasp slips and turns during a carry (Pour Water's bottle: about 20 deg over a pour), so the
+    object-centric target can demand a wrist turn beyond the arm's limits; the wrist's demonstrated path
+    would then put the object down tilted by the whole slip (60 deg over, and it falls). In order: a round
+    object turned about its own axis (``HELD_SPINS_DEG``; it stands the same at any spin), then the wrist
+    rotation moved part of the way (``HELD_TILT_SHARES``) toward the wrist path's, with the EE placed so that
+    the object's origin still lands where it was demonstrated.
+    """
+    name, T_ee_held = held
+    T_goal = T_centric @ T_ee_held
+    out: list[tuple[SE3, str]] = []
+    if round_held:
+        out += [(T_goal @ SE3.from_rpy_xyz((0.0, 0.0, np.deg2rad(d)), (0.0, 0.0, 0.0)) @ T_ee_held.inverse(),
+                 f"{name} turned {d} deg about its axis") for d in HELD_SPINS_DEG]
+    for share in HELD_TILT_SHARES:
+        R = interpolate(T_centric, T_wrist, share).rotation
+        T = SE3(R, T_goal.translation - R @ T_ee_held.translation)
+        out.append((T, f"{name} tilted {share:.0%} of the way to the wrist path "
+                       f"({np.rad2deg(share * T_centric.rotation.angle_to(T_wrist.rotation)):.0f} deg)"))
+    return out
+
+
+__all__ = ["HELD_SPINS_DEG", "HELD_TILT_SHARES", "held_fallbacks", "implied_anchor", "through_held_object"]

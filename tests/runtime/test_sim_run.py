@@ -14,6 +14,7 @@ from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.interface import BackendOptions, StartPose
 from praxis_cli.runtime.reach import reach_drop
 from praxis_cli.runtime.session import SessionOptions, run_skills
+from praxis_cli.schema import load_skill
 from praxis_cli.tasks import get_task, random_layout
 from tests.runtime.fakes import GraspingFake, task_skill
 
@@ -133,3 +134,18 @@ def test_run_log_holds_every_topic(tmp_path):
         assert counts.get(topic, 0) > 0, (topic, counts)
     images = [t for t in counts if "image" in t or "color" in t]
     assert images and counts[images[0]] >= 5, counts
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("task_name", "seed"), [("hand_over", None), ("hand_over", 0), ("pour_water", 0)])
+def test_the_mediapipe_sample_skill_completes_every_step(task_name, seed):
+    """The committed sample skill (MediaPipe, the README main job's compile; ``test_sample_skills`` keeps it in
+    step with the compiler): 3 m straight, oracle perception. Pour Water at its default layout is one of the
+    skill's failures (the cup turns 42 deg in the left hand at its place; docs/RUNTIME.md), not pinned here."""
+    task = get_task(task_name)
+    skill = load_skill(Path(__file__).parents[2] / "skills" / f"{task_name}.skill.json")
+    layout = task.default_layout() if seed is None else random_layout(task, np.random.default_rng(seed))
+    backend = backends.make_backend("sim", task, layout, BackendOptions(seed=seed or 0, start=StartPose(3.0)))
+    with backend:
+        result = run_skills(backend, task, [skill], RunConfig(), SessionOptions())
+    assert result.success, result.steps

@@ -66,10 +66,10 @@ class HoldTracker:
         """
         for side, (name, T_ee_object) in attempt.releasing.items():  # let go of on the way into knot k
             T_ee = self.kin.forward(arm_q(self.loop.obs, side), str(side))
-            attempt.put_down[name] = T_ee @ T_ee_object
+            attempt.put_down[name] = T_object = T_ee @ T_ee_object
             kf = grasping_keyframe(schedule, side, k)
             if kf is not None:
-                attempt.released[side] = Release(name, T_ee, kf.T_robot_ee.to_se3(), kf.step, T_ee @ T_ee_object)
+                attempt.released[side] = Release(name, T_ee, kf.T_robot_ee.to_se3(), kf.step, T_object)
         attempt.releasing = {}
         for side in schedule.sides:
             if not schedule.hand_closed_after(side, k) and side in attempt.in_hand:

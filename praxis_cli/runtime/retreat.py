@@ -38,8 +38,8 @@ def retreats(kf: Keyframe, released: Release) -> list[SE3]:
     the cup and, taking another branch for its next keyframe, flung the cup out of the left hand. The wrist of
     a wrap lies behind the object, so the axis-to-EE direction can lead into the torso as well; the sideways
     retreat drags a cup still hooked in the fingers, so it comes second. (Going on until the open hand
-    cleared the cup, up to 16 cm, took the retreat where the held cup's turn about its axis had served, and
-    Hand Over lost its place in 10 more of 27 random layouts.)
+    cleared the cup, up to 16 cm, tried together with per-object transit thresholds, completed 10 of the
+    first 27 random Hand Over layouts where these retreats completed 20.)
     """
     distance = float(np.linalg.norm((released.T_robot_ee_demo.inverse() @ kf.T_robot_ee.to_se3()).translation))
     away = released.T_robot_ee.translation - released.T_robot_object.translation

@@ -123,9 +123,7 @@ class SkillRunner:
             self._use_robot_pregrasps(schedule, k, attempt, targets, motors)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
             routes = self._entry_vias(targets) if k == 0 else self._transit_vias(schedule, k, attempt, targets, motors)
-            for j in range(max((len(r) for r in routes.values()), default=0)):
-                vias = {s: r[min(j, len(r) - 1)] for s, r in routes.items()}
-                self._move({**targets, **vias}, {}, closed, 0.0, height_m)
+            self._follow(routes, targets, closed, height_m)
             paths = {**self._carry_paths(attempt, targets), **self._approach_paths(schedule, k, targets)}
             self._move(targets, motors, closed, (knot.t_s - prev_t) / self.config.speed, height_m, paths)
             prev_t = knot.t_s
@@ -188,6 +186,19 @@ class SkillRunner:
         vias = {s: self.vias.entry(s, self.loop.state.arm[s], q) for s, q in targets.items()}
         return {s: (v,) for s, v in vias.items() if v is not None}
 
+    def _follow(self, routes: dict[Side, tuple[np.ndarray, ...]], targets: dict[Side, np.ndarray],
+                closed: dict[Side, bool], height_m: float) -> None:
+        """The legs of ``routes`` (``vias.py``), in step for both arms; an arm with fewer legs waits at its last.
+
+        A leg is a via posture (7,) or a joint path (m, 7) from where the arm is. Arms without a route move to
+        their target on the first leg.
+        """
+        for j in range(max((len(r) for r in routes.values()), default=0)):
+            legs = {s: r[min(j, len(r) - 1)] for s, r in routes.items()}
+            paths = {s: r[j] for s, r in routes.items() if j < len(r) and r[j].ndim == 2}
+            vias = {s: leg[-1] if leg.ndim == 2 else leg for s, leg in legs.items()}
+            self._move({**targets, **vias}, {}, closed, 0.0, height_m, paths)
+
     def _use_robot_pregrasps(self, schedule: Schedule, k: int, attempt: AttemptState,
                              targets: dict[Side, np.ndarray], motors: dict[Side, np.ndarray]) -> None:
         """Replace a demonstrated pre-grasp (the keyframe before a grasp approach) by the robot's own one.
@@ -235,7 +246,9 @@ class SkillRunner:
             aux = float(max(motors[side][1], self.loop.state.hands.get(side, np.zeros(6))[1]))
             via, clearance, name = self.vias.transit(side, self.loop.state.arm[side], targets[side], objects, aux)
             if name:
-                text = f"{side} passes over {name}" if via is not None else f"{side} passes {name}: no clear way over"
+                text = (f"{side} passes {name}: no clear way over" if via is None
+                        else f"{side} rises from beside {name}, then passes over" if via[0].ndim == 2
+                        else f"{side} passes over {name}")
                 self.loop.log.event(self.loop.t_s, "manipulation", text, {"clearance_m": clearance})
             if via is not None:
                 vias[side] = via

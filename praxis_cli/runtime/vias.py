@@ -5,6 +5,8 @@ on an arc. From the carry posture (hands raised at the chest) the blend to a fir
 swung the fingers down through it (Pour Water's 20 cm bottle was knocked over that way), and so did an empty
 hand's swing from its waiting pose to a pre-grasp beside a tall object. Both go over the target first; a hand
 waiting low beside an object rises in place before it crosses over (its thumb clipped the bottle otherwise).
+A hand that starts closer than the clearance (it has just let go of the object) cannot keep it on any leg; it
+leaves by a straight vertical rise instead, which gets no closer than it started, and then crosses over.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics, IKOptions
+from praxis_cli.runtime.approach import joint_path
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance, segment_clearance
 
 ENTRY_LIFT_M = 0.20
@@ -25,6 +28,10 @@ TRANSIT_LIFTS_M = (0.06, 0.12, 0.20)
 """Heights above its target [m] at which an empty hand may pass over to keep that clearance."""
 FAR_M = 0.05
 """Moves of the EE shorter than this are not routed [m]."""
+RISE_STEP_M = 0.02
+"""Spacing of the IK samples of a straight rise out from beside an object [m]."""
+RISE_SLACK_M = 0.002
+"""How much nearer than it started a hand rising out from beside an object may come [m] (IK wobble)."""
 
 Objects = Mapping[str, tuple[SE3, ObjectBounds]]
 
@@ -57,8 +64,10 @@ class ViaPlanner:
         Too close: within ``TRANSIT_CLEARANCE_M``, or within the target's own clearance if that is less.
 
         Returns:
-            The via postures in order (None: no routing needed or none found), the direct segment's clearance
-            [m] and its closest object ("" if no routing was needed).
+            The legs in order (None: no routing needed or none found), the direct segment's clearance [m] and
+            its closest object ("" if no routing was needed). A leg is a via posture (7,) [rad], reached by a
+            joint-space segment, or a joint path (m, 7) [rad] from the current posture (a straight rise),
+            followed waypoint by waypoint.
         """
         if not objects or not self.far(side, q_now, q_target):
             return None, np.inf, ""
@@ -68,7 +77,12 @@ class ViaPlanner:
                                             thumb_aux_units=thumb_aux_units)
         if clearance >= need:
             return None, clearance, ""
-        return self._clearing(side, q_now, q_target, objects, need, thumb_aux_units), clearance, name
+        route = self._clearing(side, q_now, q_target, objects, need, thumb_aux_units)
+        at_start = hand_clearance(self.kin.forward(q_now, str(side)), objects, str(side), thumb_aux_units)[0]
+        if route is None and at_start < need:
+            route = self._rising(side, q_now, q_target, objects, (min(need, at_start) - RISE_SLACK_M, need),
+                                 thumb_aux_units)
+        return route, clearance, name
 
     def _clearing(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects: Objects, need: float,
                   aux: float) -> tuple[np.ndarray, ...] | None:
@@ -92,10 +106,38 @@ class ViaPlanner:
                     return route
         return None
 
+    def _rising(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects: Objects, need: tuple[float, float],
+                aux: float) -> tuple[np.ndarray, ...] | None:
+        """A straight rise from ``q0`` to a height of ``TRANSIT_LIFTS_M`` over ``q1``, then over it and down.
+
+        ``need`` is the least clearance [m] of the rise, then of the other legs. Released beside a placed cup,
+        the open hand's joint-space segment up to its next keyframe turned the fingers 18 mm into it (Pour
+        Water); so did every route that started with a joint-space rise.
+        """
+        s = str(side)
+        T0 = self.kin.forward(q0, s)
+        for lift in TRANSIT_LIFTS_M:
+            qv = self.above(side, q1, lift)
+            if qv is None:
+                continue
+            rise = float(self.kin.forward(qv, s).translation[2] - T0.translation[2])
+            if rise < FAR_M:
+                continue
+            n = int(np.ceil(rise / RISE_STEP_M))
+            poses = [SE3.from_translation((0.0, 0.0, rise * j / n)) @ T0 for j in range(1, n + 1)]
+            path = joint_path(self.kin, s, q0, poses, self.ik)
+            if path is None or min(hand_clearance(self.kin.forward(q, s), objects, s, aux)[0]
+                                   for q in path[1:]) < need[0]:
+                continue
+            if self._route_clearance(side, (path[-1], qv, q1), objects, aux) >= need[1]:
+                return path, qv
+        return None
+
     def _route_clearance(self, side: Side, postures: tuple[np.ndarray, ...], objects: Objects, aux: float) -> float:
         """Least clearance [m] of the open hand along the joint-space legs between consecutive ``postures``."""
         return min(segment_clearance(self.kin, str(side), a, b, objects, thumb_aux_units=aux)[0]
                    for a, b in zip(postures[:-1], postures[1:], strict=True))
 
 
-__all__ = ["ENTRY_LIFT_M", "FAR_M", "TRANSIT_CLEARANCE_M", "TRANSIT_LIFTS_M", "ViaPlanner"]
+__all__ = ["ENTRY_LIFT_M", "FAR_M", "RISE_SLACK_M", "RISE_STEP_M", "TRANSIT_CLEARANCE_M", "TRANSIT_LIFTS_M",
+           "ViaPlanner"]

@@ -5,7 +5,7 @@ import numpy as np
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics, IKOptions
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
-from praxis_cli.runtime.vias import TRANSIT_CLEARANCE_M, ViaPlanner
+from praxis_cli.runtime.vias import RISE_SLACK_M, TRANSIT_CLEARANCE_M, ViaPlanner
 
 _DOWN = SE3.from_rpy_xyz((np.pi, 0.0, 0.0), (0.0, 0.0, 0.0)).rotation  # palm down, fingers along robot x
 
@@ -43,3 +43,27 @@ def test_a_clear_move_is_not_routed():
     far = {n: (SE3.from_translation((2.0, 0.0, 0.0)) @ T, b) for n, (T, b) in objects.items()}
     route, clearance, name = ViaPlanner(kin, IKOptions()).transit(Side.LEFT, q_now, q_target, far, 0.0)
     assert route is None and name == "" and clearance > 1.0
+
+
+def test_a_hand_starting_beside_an_object_rises_straight_out_then_passes_over():
+    """Fingertips 5 mm from a cup, the next target over it: no leg can keep the transit clearance from the start,
+    so the hand rises vertically, never nearer the cup than it started, and the legs after the rise keep it."""
+    kin = ArmKinematics()
+    planner = ViaPlanner(kin, IKOptions())
+    cup = {"cup": (SE3.from_translation((0.42, 0.20, 0.0)), ObjectBounds(0.025, 0.0, 0.14))}
+    q_now, q_target = _posture(kin, (0.233, 0.20, 0.10)), _posture(kin, (0.30, 0.20, 0.20))
+    at_start = hand_clearance(kin.forward(q_now, "left"), cup, "left")[0]
+    assert 0.0 < at_start < 0.01
+    route, clearance, name = planner.transit(Side.LEFT, q_now, q_target, cup, 0.0)
+    assert name == "cup" and clearance < 0.0 and route is not None
+    rise = route[0]
+    assert rise.ndim == 2 and np.allclose(rise[0], q_now)
+    T0 = kin.forward(q_now, "left")
+    for q in rise[1:]:
+        T = kin.forward(q, "left")
+        assert np.allclose(T.translation[:2], T0.translation[:2], atol=1e-3)
+        assert T.rotation.angle_to(T0.rotation) < 0.01
+        assert hand_clearance(T, cup, "left")[0] >= at_start - RISE_SLACK_M
+    assert kin.forward(rise[-1], "left").translation[2] > T0.translation[2] + 0.05
+    need = min(TRANSIT_CLEARANCE_M, hand_clearance(kin.forward(q_target, "left"), cup, "left")[0] - 1e-3)
+    assert planner._route_clearance(Side.LEFT, (rise[-1], *route[1:], q_target), cup, 0.0) >= need

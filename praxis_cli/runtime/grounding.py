@@ -22,7 +22,13 @@ from praxis_cli.runtime.branches import BranchResult, ClearArmIK
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.grasp_mapping import grasp_relation, mapped_target, opening_start
-from praxis_cli.runtime.held_targets import held_fallbacks, implied_anchor, through_held_object
+from praxis_cli.runtime.held_targets import (
+    carry_destination,
+    held_fallbacks,
+    implied_anchor,
+    through_held_object,
+    toward_destination,
+)
 from praxis_cli.runtime.loop import ControlLoop
 from praxis_cli.runtime.regrounding import Anchor, align_spin
 from praxis_cli.runtime.retreat import release_relative, retreats
@@ -181,7 +187,7 @@ class KeyframeTargets:
                                 self.config.wrap_shift_m, self.config.wrap_clearance_m,
                                 None if bounds is None else (T_object, bounds))
         held = attempt.hold(side)
-        T_centric = through_held_object(kf, anchor, T_object, held, T_wrist)
+        T_centric = self._headed(schedule, side, i, held, through_held_object(kf, anchor, T_object, held, T_wrist))
         candidates = [(T_centric, "")]
         released = _released_from(attempt, side, kf, anchor)
         if released is not None:
@@ -195,6 +201,14 @@ class KeyframeTargets:
         if _away_from(anchor, held is None):
             candidates.append((kf.T_robot_ee.to_se3(), "the demonstrated waiting pose"))
         return _distinct(candidates)
+
+    def _headed(self, schedule: Schedule, side: Side, i: int, held: tuple[str, SE3] | None, T_centric: SE3) -> SE3:
+        """A carry waypoint's target moved over toward the carry's destination (``held_targets``)."""
+        headed = carry_destination(schedule.anchors[side], schedule.keyframes[side], i) if held else None
+        T_destination = self.loop.state.estimate.poses.get(headed[0]) if headed else None
+        if headed is None or T_destination is None:
+            return T_centric
+        return toward_destination(T_centric, held, schedule.keyframes[side][i], T_destination, *headed)
 
     def _options(self, schedule: Schedule, side: Side, i: int, attempt: AttemptState,
                  T_object: SE3) -> list[_Option]:

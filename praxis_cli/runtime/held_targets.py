@@ -3,7 +3,9 @@
 A hand holding an object puts *the object* where the demonstration had it (:func:`through_held_object`);
 where that is out of reach, :func:`held_fallbacks` keeps the object's place at another spin or tilt. The
 other hand's keyframes anchored on a carried object are re-grounded on the anchoring pose its carried pose
-implies (:func:`implied_anchor`). Used by ``grounding.KeyframeTargets``.
+implies (:func:`implied_anchor`). A carry from one anchor to another (Hand Over's cup, taken at the meeting
+point and put on the tray) moves its waypoints over from the first to the second (:func:`carry_destination`,
+:func:`toward_destination`). Used by ``grounding.KeyframeTargets``.
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from praxis_cli.geometry import SE3, interpolate
-from praxis_cli.runtime.regrounding import Anchor
+from praxis_cli.runtime.regrounding import Anchor, closed_flags
 from praxis_cli.schema import Keyframe
 
 HELD_SPINS_DEG = (15, -15, 30, -30, 45, -45)
@@ -81,4 +83,44 @@ def held_fallbacks(T_centric: SE3, held: tuple[str, SE3], T_wrist: SE3,
     return out
 
 
-__all__ = ["HELD_SPINS_DEG", "HELD_TILT_SHARES", "held_fallbacks", "implied_anchor", "through_held_object"]
+def carry_destination(anchors: list[Anchor], keyframes: list[Keyframe], i: int) -> tuple[str, float] | None:
+    """Where the carry at keyframe ``i`` is headed, and how far along it is, or None.
+
+    The destination is the next keyframe anchored on another object, with the hand closed from ``i`` to it; the
+    share is the demonstrated EE's distance from ``i``'s anchoring keyframe over that distance plus the one
+    still to go to the destination (0 at the anchor, 1 at the destination).
+    """
+    closed = closed_flags(keyframes)
+    source = anchors[i].object
+    if source is None or not closed[i]:
+        return None
+    j = next((j for j in range(i + 1, len(keyframes)) if not closed[j] or anchors[j].object not in (None, source)),
+             None)
+    if j is None or not closed[j] or anchors[j].object is None:
+        return None
+    p = [keyframes[k].T_robot_ee.to_se3().translation for k in (anchors[i].anchor_index, i, j)]
+    done, left = float(np.linalg.norm(p[1] - p[0])), float(np.linalg.norm(p[2] - p[1]))
+    return anchors[j].object, done / (done + left) if done + left > 0.0 else 0.0
+
+
+def toward_destination(T_centric: SE3, held: tuple[str, SE3], kf: Keyframe, T_destination: SE3,
+                       destination: str, share: float) -> SE3:
+    """The EE target of a carry waypoint re-grounded ``share`` of the way from its anchor to its destination.
+
+    ``T_centric`` puts the held object where the demonstration had it relative to the carry's anchor (where the
+    hand took it); relative to the destination's perceived pose ``T_destination`` the same waypoint puts it
+    ``T̂_destination (T_robot_destination^-1 T_robot_held)_demo``. The object's pose is interpolated between
+    the two. Re-grounded on the anchor alone, Hand Over's carry toward a tray that the layout had moved 4-5 cm
+    the other way from the cup ran 47-52 mm out of the left arm's reach before the place, itself in reach.
+    ``T_centric`` is returned where the keyframe lacks either demonstrated pose.
+    """
+    name, T_ee_held = held
+    demo_held, demo_dest = kf.object_poses.get(name), kf.object_poses.get(destination)
+    if demo_held is None or demo_dest is None or share <= 0.0:
+        return T_centric
+    C_dest = T_destination @ demo_dest.to_se3().inverse() @ demo_held.to_se3()
+    return interpolate(T_centric @ T_ee_held, C_dest, share) @ T_ee_held.inverse()
+
+
+__all__ = ["HELD_SPINS_DEG", "HELD_TILT_SHARES", "carry_destination", "held_fallbacks", "implied_anchor",
+           "through_held_object", "toward_destination"]

@@ -237,13 +237,22 @@ class SkillRunner:
 
     def _transit_vias(self, schedule: Schedule, k: int, attempt: AttemptState, targets: dict[Side, np.ndarray],
                       motors: dict[Side, np.ndarray]) -> dict[Side, tuple[np.ndarray, ...]]:
-        """Vias over the target for the empty hands whose segment to knot ``k`` passes an object (``vias.py``)."""
+        """Vias over the target for the empty hands whose segment to knot ``k`` passes an object (``vias.py``).
+
+        A hand that closes on nothing more in this skill first has its target raised clear of the objects
+        (``ViaPlanner.clear_of``; ``targets`` is updated).
+        """
         objects = self._obstacle_poses()
         vias = {}
         for side in schedule.knots[k].keyframes:
             if side in attempt.in_hand or in_grasp(schedule, side, k):
                 continue
             aux = float(max(motors[side][1], self.loop.state.hands.get(side, np.zeros(6))[1]))
+            if not any(schedule.closed_at(side, j) for j in range(k, len(schedule.knots))):
+                raised = self.vias.clear_of(side, targets[side], objects, aux)
+                if raised is not None:
+                    targets[side] = raised
+                    self.loop.log.event(self.loop.t_s, "manipulation", f"{side} waits raised clear of the objects")
             via, clearance, name = self.vias.transit(side, self.loop.state.arm[side], targets[side], objects, aux)
             if name:
                 text = (f"{side} passes {name}: no clear way over" if via is None

@@ -28,6 +28,8 @@ TRANSIT_LIFTS_M = (0.06, 0.12, 0.20)
 """Heights above its target [m] at which an empty hand may pass over to keep that clearance."""
 FAR_M = 0.05
 """Moves of the EE shorter than this are not routed [m]."""
+WAIT_LIFTS_M = (0.03, 0.06, 0.10)
+"""Heights [m] by which an empty hand done with the objects is raised to wait clear of them (``clear_of``)."""
 RISE_STEP_M = 0.02
 """Spacing of the IK samples of a straight rise out from beside an object [m]."""
 RISE_SLACK_M = 0.002
@@ -56,6 +58,24 @@ class ViaPlanner:
     def entry(self, side: Side, q_now: np.ndarray, q_target: np.ndarray) -> np.ndarray | None:
         """The via ``ENTRY_LIFT_M`` over the first target, for a far move (None: go straight)."""
         return self.above(side, q_target, ENTRY_LIFT_M) if self.far(side, q_now, q_target) else None
+
+    def clear_of(self, side: Side, q: np.ndarray, objects: Objects, thumb_aux_units: float) -> np.ndarray | None:
+        """``q`` raised by the least of ``WAIT_LIFTS_M`` that takes the open hand ``TRANSIT_CLEARANCE_M`` clear.
+
+        None where ``q`` is clear of every object already, or no raised posture is.
+
+        The demonstrator's hand comes to rest beside what it put down; the Revo2 there, 9 mm from the cup by the
+        clearance model, knocked it off Hand Over's tray on its way down (layout 9).
+        """
+        s = str(side)
+        if not objects or hand_clearance(self.kin.forward(q, s), objects, s, thumb_aux_units)[0] >= TRANSIT_CLEARANCE_M:
+            return None
+        for lift in WAIT_LIFTS_M:
+            raised = self.above(side, q, lift)
+            if raised is not None and hand_clearance(self.kin.forward(raised, s), objects, s,
+                                                     thumb_aux_units)[0] >= TRANSIT_CLEARANCE_M:
+                return raised
+        return None
 
     def transit(self, side: Side, q_now: np.ndarray, q_target: np.ndarray, objects: Objects,
                 thumb_aux_units: float) -> tuple[tuple[np.ndarray, ...] | None, float, str]:
@@ -140,4 +160,4 @@ class ViaPlanner:
 
 
 __all__ = ["ENTRY_LIFT_M", "FAR_M", "RISE_SLACK_M", "RISE_STEP_M", "TRANSIT_CLEARANCE_M", "TRANSIT_LIFTS_M",
-           "ViaPlanner"]
+           "WAIT_LIFTS_M", "ViaPlanner"]

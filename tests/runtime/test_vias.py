@@ -5,7 +5,7 @@ import numpy as np
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics, IKOptions
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
-from praxis_cli.runtime.vias import RISE_SLACK_M, TRANSIT_CLEARANCE_M, ViaPlanner
+from praxis_cli.runtime.vias import RISE_SLACK_M, TRANSIT_CLEARANCE_M, WAIT_LIFTS_M, ViaPlanner
 
 _DOWN = SE3.from_rpy_xyz((np.pi, 0.0, 0.0), (0.0, 0.0, 0.0)).rotation  # palm down, fingers along robot x
 
@@ -67,3 +67,18 @@ def test_a_hand_starting_beside_an_object_rises_straight_out_then_passes_over():
     assert kin.forward(rise[-1], "left").translation[2] > T0.translation[2] + 0.05
     need = min(TRANSIT_CLEARANCE_M, hand_clearance(kin.forward(q_target, "left"), cup, "left")[0] - 1e-3)
     assert planner._route_clearance(Side.LEFT, (rise[-1], *route[1:], q_target), cup, 0.0) >= need
+
+
+def test_a_waiting_hand_beside_an_object_is_raised_clear_and_a_clear_one_is_left():
+    kin = ArmKinematics()
+    planner = ViaPlanner(kin, IKOptions())
+    cup = {"cup": (SE3.from_translation((0.42, 0.20, 0.0)), ObjectBounds(0.025, 0.0, 0.14))}
+    q_beside = _posture(kin, (0.233, 0.20, 0.10))  # fingertips 5 mm from the cup
+    raised = planner.clear_of(Side.LEFT, q_beside, cup, 0.0)
+    assert raised is not None
+    T0, T1 = kin.forward(q_beside, "left"), kin.forward(raised, "left")
+    assert hand_clearance(T1, cup, "left")[0] >= TRANSIT_CLEARANCE_M
+    assert np.allclose(T1.translation[:2], T0.translation[:2], atol=2e-3) and T1.translation[2] > T0.translation[2]
+    assert T1.translation[2] - T0.translation[2] <= max(WAIT_LIFTS_M) + 2e-3
+    q_far = _posture(kin, (0.25, 0.20, 0.30))
+    assert planner.clear_of(Side.LEFT, q_far, cup, 0.0) is None

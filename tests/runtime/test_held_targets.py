@@ -1,0 +1,52 @@
+"""A carry from one anchor to another: where it is headed, and its waypoints moved over toward the destination."""
+
+from types import SimpleNamespace
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from praxis_cli.geometry import SE3, Side
+from praxis_cli.runtime.held_targets import carry_destination, toward_destination
+from praxis_cli.runtime.schedule import build_schedule
+from tests.runtime.fakes import task_skill
+
+
+def _pose(rng: np.random.Generator) -> SE3:
+    return SE3.from_rpy_xyz(rng.uniform(-np.pi, np.pi, 3), rng.uniform(-0.5, 0.5, 3))
+
+
+def test_hand_overs_left_carry_is_headed_for_the_tray_and_its_share_grows_to_the_place():
+    schedule = build_schedule(task_skill("hand_over"))
+    kfs, anchors = schedule.keyframes[Side.LEFT], schedule.anchors[Side.LEFT]
+    headed = {i: d for i in range(len(kfs)) if (d := carry_destination(anchors, kfs, i)) is not None}
+    assert headed and {name for name, _ in headed.values()} == {"tray"}
+    shares = [share for _, share in headed.values()]
+    assert all(0.0 <= s <= 1.0 for s in shares) and shares == sorted(shares) and shares[-1] > 0.5
+    assert all(anchors[i].object == "cup" for i in headed)
+    assert not any(carry_destination(schedule.anchors[Side.RIGHT], schedule.keyframes[Side.RIGHT], i)
+                   for i in range(len(schedule.keyframes[Side.RIGHT])))  # its anchors are all on the cup
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_toward_destination_runs_from_the_anchored_target_to_the_destinations_relation(seed):
+    rng = np.random.default_rng(seed)
+    T_centric, T_ee_held, T_destination, demo_held, demo_tray = (_pose(rng) for _ in range(5))
+    kf = SimpleNamespace(object_poses={"cup": SimpleNamespace(to_se3=lambda: demo_held),
+                                       "tray": SimpleNamespace(to_se3=lambda: demo_tray)})
+    held = ("cup", T_ee_held)
+    at = {s: toward_destination(T_centric, held, kf, T_destination, "tray", s) for s in (0.0, 0.5, 1.0)}
+    assert at[0.0] is T_centric
+    cup_at_end = at[1.0] @ T_ee_held
+    expected = T_destination @ demo_tray.inverse() @ demo_held  # the cup where the demo had it relative to the tray
+    assert np.allclose(cup_at_end.as_matrix(), expected.as_matrix(), atol=1e-9)
+    start, mid = T_centric @ T_ee_held, at[0.5] @ T_ee_held
+    assert np.allclose(mid.translation, 0.5 * (start.translation + expected.translation), atol=1e-9)
+
+
+def test_toward_destination_keeps_the_target_without_a_demonstrated_destination_pose():
+    rng = np.random.default_rng(0)
+    T_centric = _pose(rng)
+    kf = SimpleNamespace(object_poses={"cup": SimpleNamespace(to_se3=lambda: SE3.identity())})
+    assert toward_destination(T_centric, ("cup", _pose(rng)), kf, _pose(rng), "tray", 0.7) is T_centric

@@ -196,11 +196,20 @@ class KeyframeTargets:
         if held is not None and T_centric is not T_wrist:
             held_bounds = self.obstacles.get(held[0])
             round_held = held_bounds is not None and held_bounds.round_about_z
-            candidates += held_fallbacks(T_centric, held, T_wrist, round_held)
+            put_down = anchor.object not in (None, held[0])
+            toward = self._toward_arm(side, (T_centric @ held[1]).translation) if put_down else None
+            candidates += held_fallbacks(T_centric, held, T_wrist, round_held, toward)
         candidates.append((T_wrist, "" if T_centric is T_wrist else "the wrist's demonstrated path"))
         if _away_from(anchor, held is None):
             candidates.append((kf.T_robot_ee.to_se3(), "the demonstrated waiting pose"))
         return _distinct(candidates)
+
+    def _toward_arm(self, side: Side, p_robot: np.ndarray) -> np.ndarray | None:
+        """The horizontal unit vector from ``p_robot`` (3,) [m] to ``side``'s EE now, or None where it is above it."""
+        d = self.kin.forward(self.loop.state.arm[side], str(side)).translation - p_robot
+        d[2] = 0.0
+        n = float(np.linalg.norm(d))
+        return d / n if n > 1e-3 else None
 
     def _headed(self, schedule: Schedule, side: Side, i: int, held: tuple[str, SE3] | None, T_centric: SE3) -> SE3:
         """A carry waypoint's target moved over toward the carry's destination (``held_targets``)."""

@@ -20,6 +20,9 @@ HELD_SPINS_DEG = (15, -15, 30, -30, 45, -45)
 """Turns about a held round object's axis tried when the object-centric target is out of reach [deg]."""
 HELD_TILT_SHARES = (0.25, 0.5)
 """Shares of the way from the object-centric wrist rotation to the wrist path's tried after those."""
+PUT_DOWN_SHIFTS_M = (0.02, 0.04)
+"""How much nearer the arm an object put down on another may stand, upright, before it is tilted [m] (the
+Hand Over cup on its 26 x 20 cm tray)."""
 
 def implied_anchor(T_carried: SE3, keyframes: list[Keyframe], name: str, anchor_index: int, i: int) -> SE3:
     """The anchoring pose of ``name`` for keyframe ``i`` implied by its pose ``T_carried`` at keyframe ``i``.
@@ -58,8 +61,8 @@ def through_held_object(kf: Keyframe, anchor: Anchor, T_reference: SE3, held: tu
     return T_reference @ T_robot_ref.inverse() @ demo_held.to_se3() @ T_ee_held.inverse()
 
 
-def held_fallbacks(T_centric: SE3, held: tuple[str, SE3], T_wrist: SE3,
-                    round_held: bool) -> list[tuple[SE3, str]]:
+def held_fallbacks(T_centric: SE3, held: tuple[str, SE3], T_wrist: SE3, round_held: bool,
+                   toward: np.ndarray | None = None) -> list[tuple[SE3, str]]:
     """EE targets that still bring the held object to its demonstrated place, for when ``T_centric`` is not reachable.
 
     The Revo2's grasp slips and turns during a carry (Pour Water's bottle: about 20 deg over a pour), so the
@@ -68,19 +71,29 @@ def held_fallbacks(T_centric: SE3, held: tuple[str, SE3], T_wrist: SE3,
     object turned about its own axis (``HELD_SPINS_DEG``; it stands the same at any spin), then the wrist
     rotation moved part of the way (``HELD_TILT_SHARES``) toward the wrist path's, with the EE placed so that
     the object's origin still lands where it was demonstrated.
+
+    ``toward`` (3,), a horizontal unit vector in the robot frame, is given where the object is put down on
+    another (a cup on a tray): before the tilts the object then stands upright ``PUT_DOWN_SHIFTS_M`` nearer
+    that way, at each spin in turn. Tilted 38-41 deg instead, Hand Over's cup fell off the tray (layouts 2, 5).
     """
     name, T_ee_held = held
     T_goal = T_centric @ T_ee_held
-    out: list[tuple[SE3, str]] = []
-    if round_held:
-        out += [(T_goal @ SE3.from_rpy_xyz((0.0, 0.0, np.deg2rad(d)), (0.0, 0.0, 0.0)) @ T_ee_held.inverse(),
-                 f"{name} turned {d} deg about its axis") for d in HELD_SPINS_DEG]
+    spins = HELD_SPINS_DEG if round_held else ()
+    out = [(T_goal @ _turn(d) @ T_ee_held.inverse(), f"{name} turned {d} deg about its axis") for d in spins]
+    for shift in PUT_DOWN_SHIFTS_M if toward is not None else ():
+        T_moved = SE3.from_translation(shift * np.asarray(toward, float)) @ T_goal
+        out += [(T_moved @ _turn(d) @ T_ee_held.inverse(), f"{name} put down {100 * shift:.0f} cm nearer the arm"
+                 + (f", turned {d} deg" if d else "")) for d in (0, *spins)]
     for share in HELD_TILT_SHARES:
         R = interpolate(T_centric, T_wrist, share).rotation
         T = SE3(R, T_goal.translation - R @ T_ee_held.translation)
         out.append((T, f"{name} tilted {share:.0%} of the way to the wrist path "
                        f"({np.rad2deg(share * T_centric.rotation.angle_to(T_wrist.rotation)):.0f} deg)"))
     return out
+
+
+def _turn(deg: float) -> SE3:
+    return SE3.from_rpy_xyz((0.0, 0.0, np.deg2rad(deg)), (0.0, 0.0, 0.0))
 
 
 def carry_destination(anchors: list[Anchor], keyframes: list[Keyframe], i: int) -> tuple[str, float] | None:
@@ -122,5 +135,5 @@ def toward_destination(T_centric: SE3, held: tuple[str, SE3], kf: Keyframe, T_de
     return interpolate(T_centric @ T_ee_held, C_dest, share) @ T_ee_held.inverse()
 
 
-__all__ = ["HELD_SPINS_DEG", "HELD_TILT_SHARES", "carry_destination", "held_fallbacks", "implied_anchor",
-           "through_held_object", "toward_destination"]
+__all__ = ["HELD_SPINS_DEG", "HELD_TILT_SHARES", "PUT_DOWN_SHIFTS_M", "carry_destination", "held_fallbacks",
+           "implied_anchor", "through_held_object", "toward_destination"]

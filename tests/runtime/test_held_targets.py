@@ -7,7 +7,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from praxis_cli.geometry import SE3, Side
-from praxis_cli.runtime.held_targets import carry_destination, toward_destination
+from praxis_cli.runtime.held_targets import (
+    HELD_SPINS_DEG,
+    PUT_DOWN_SHIFTS_M,
+    carry_destination,
+    held_fallbacks,
+    toward_destination,
+)
 from praxis_cli.runtime.schedule import build_schedule
 from tests.runtime.fakes import task_skill
 
@@ -50,3 +56,25 @@ def test_toward_destination_keeps_the_target_without_a_demonstrated_destination_
     T_centric = _pose(rng)
     kf = SimpleNamespace(object_poses={"cup": SimpleNamespace(to_se3=lambda: SE3.identity())})
     assert toward_destination(T_centric, ("cup", _pose(rng)), kf, _pose(rng), "tray", 0.7) is T_centric
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_a_put_down_stands_upright_nearer_the_arm_before_it_is_tilted(seed):
+    rng = np.random.default_rng(seed)
+    T_centric, T_ee_held, T_wrist = (_pose(rng) for _ in range(3))
+    toward = np.array([*rng.normal(size=2), 0.0])
+    toward /= np.linalg.norm(toward)
+    goal = T_centric @ T_ee_held
+    plain = held_fallbacks(T_centric, ("cup", T_ee_held), T_wrist, round_held=True)
+    out = held_fallbacks(T_centric, ("cup", T_ee_held), T_wrist, round_held=True, toward=toward)
+    n_spins, n_shifts = len(HELD_SPINS_DEG), len(PUT_DOWN_SHIFTS_M) * (1 + len(HELD_SPINS_DEG))
+    assert len(out) == len(plain) + n_shifts
+    assert [n for _, n in out[:n_spins]] == [n for _, n in plain[:n_spins]]
+    assert [n for _, n in out[n_spins + n_shifts:]] == [n for _, n in plain[n_spins:]]  # the tilts come last
+    for j, (T, note) in enumerate(out[n_spins:n_spins + n_shifts]):
+        placed = T @ T_ee_held
+        shift = PUT_DOWN_SHIFTS_M[j // (1 + n_spins)]
+        assert np.allclose(placed.translation, goal.translation + shift * toward, atol=1e-9)
+        assert np.allclose(placed.rotation.as_matrix()[:, 2], goal.rotation.as_matrix()[:, 2], atol=1e-9)
+        assert "nearer the arm" in note

@@ -32,8 +32,10 @@ WAIT_LIFTS_M = (0.03, 0.06, 0.10)
 """Heights [m] by which an empty hand done with the objects is raised to wait clear of them (``clear_of``)."""
 RISE_STEP_M = 0.02
 """Spacing of the IK samples of a straight rise out from beside an object [m]."""
-RISE_SLACK_M = 0.002
-"""How much nearer than it started a hand rising out from beside an object may come [m] (IK wobble)."""
+RISE_SLACK_M = 0.005
+"""How much nearer than it started a hand rising out from beside an object may come [m]: the straight-finger
+model of the hand just opened around Pour Water's cup reads 8-13 mm inside it and 2-3 mm deeper on a vertical
+rise (layout 0)."""
 
 Objects = Mapping[str, tuple[SE3, ObjectBounds]]
 

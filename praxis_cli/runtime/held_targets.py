@@ -24,7 +24,6 @@ PUT_DOWN_SHIFTS_M = (0.02, 0.04)
 """How much nearer the arm an object put down on another may stand, upright, before it is tilted [m] (the
 Hand Over cup on its 26 x 20 cm tray)."""
 
-
 def implied_anchor(T_carried: SE3, keyframes: list[Keyframe], name: str, anchor_index: int, i: int) -> SE3:
     """The anchoring pose of ``name`` for keyframe ``i`` implied by its pose ``T_carried`` at keyframe ``i``.
 

@@ -239,10 +239,8 @@ class SkillRunner:
                       motors: dict[Side, np.ndarray]) -> dict[Side, tuple[np.ndarray, ...]]:
         """Vias over the target for the empty hands whose segment to knot ``k`` passes an object (``vias.py``).
 
-        A hand that closes on nothing more in this skill and comes down to its target first has the target raised
-        clear of the objects (``ViaPlanner.clear_of``; ``targets`` is updated). Raising the targets it rises to as
-        well (Pour Water's left leaving the cup it put down) made its moves longer and knocked the cup over in
-        more layouts.
+        A hand that closes on nothing more in this skill first has its target raised clear of the objects
+        (``ViaPlanner.clear_of``; ``targets`` is updated).
         """
         objects = self._obstacle_poses()
         vias = {}
@@ -250,7 +248,7 @@ class SkillRunner:
             if side in attempt.in_hand or in_grasp(schedule, side, k):
                 continue
             aux = float(max(motors[side][1], self.loop.state.hands.get(side, np.zeros(6))[1]))
-            if self._done_and_descending(schedule, side, k, targets[side]):
+            if not any(schedule.closed_at(side, j) for j in range(k, len(schedule.knots))):
                 raised = self.vias.clear_of(side, targets[side], objects, aux)
                 if raised is not None:
                     targets[side] = raised
@@ -264,13 +262,6 @@ class SkillRunner:
             if via is not None:
                 vias[side] = via
         return vias
-
-    def _done_and_descending(self, schedule: Schedule, side: Side, k: int, q_target: np.ndarray) -> bool:
-        """Whether ``side``'s hand closes on nothing from knot ``k`` on and its EE goes down to ``q_target``."""
-        if any(schedule.closed_at(side, j) for j in range(k, len(schedule.knots))):
-            return False
-        z_now, z_target = (self.kin.forward(q, str(side)).translation[2] for q in (self.loop.state.arm[side], q_target))
-        return bool(z_target < z_now)
 
     def _obstacle_poses(self) -> dict[str, tuple[SE3, ObjectBounds]]:
         poses = self.loop.state.estimate.poses

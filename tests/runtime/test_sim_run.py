@@ -141,7 +141,8 @@ def test_run_log_holds_every_topic(tmp_path):
 def test_the_mediapipe_sample_skill_completes_every_step(task_name, seed):
     """The committed sample skill (MediaPipe, the README main job's compile; ``test_sample_skills`` keeps it in
     step with the compiler): 3 m straight, oracle perception. Pour Water at its default layout is one of the
-    skill's failures (the cup turns 42 deg in the left hand at its place; docs/RUNTIME.md), not pinned here."""
+    skill's failures (the cup is knocked over as the left hand leaves it after its place; docs/RUNTIME.md), not
+    pinned here."""
     task = get_task(task_name)
     skill = load_skill(Path(__file__).parents[2] / "skills" / f"{task_name}.skill.json")
     layout = task.default_layout() if seed is None else random_layout(task, np.random.default_rng(seed))

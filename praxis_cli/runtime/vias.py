@@ -69,15 +69,14 @@ class ViaPlanner:
         The demonstrator's hand comes to rest beside what it put down; the Revo2 there, 9 mm from the cup by the
         clearance model, knocked it off Hand Over's tray on its way down (layout 9).
         """
-        s = str(side)
-        if not objects or hand_clearance(self.kin.forward(q, s), objects, s, thumb_aux_units)[0] >= TRANSIT_CLEARANCE_M:
+        def clear(posture: np.ndarray) -> bool:
+            T = self.kin.forward(posture, str(side))
+            return hand_clearance(T, objects, str(side), thumb_aux_units)[0] >= TRANSIT_CLEARANCE_M
+
+        if not objects or clear(q):
             return None
-        for lift in WAIT_LIFTS_M:
-            raised = self.above(side, q, lift)
-            if raised is not None and hand_clearance(self.kin.forward(raised, s), objects, s,
-                                                     thumb_aux_units)[0] >= TRANSIT_CLEARANCE_M:
-                return raised
-        return None
+        raised = (self.above(side, q, lift) for lift in WAIT_LIFTS_M)
+        return next((r for r in raised if r is not None and clear(r)), None)
 
     def transit(self, side: Side, q_now: np.ndarray, q_target: np.ndarray, objects: Objects,
                 thumb_aux_units: float) -> tuple[tuple[np.ndarray, ...] | None, float, str]:
@@ -100,10 +99,10 @@ class ViaPlanner:
         if clearance >= need:
             return None, clearance, ""
         route = self._clearing(side, q_now, q_target, objects, need, thumb_aux_units)
-        at_start = hand_clearance(self.kin.forward(q_now, str(side)), objects, str(side), thumb_aux_units)[0]
-        if route is None and at_start < need:
-            route = self._rising(side, q_now, q_target, objects, (min(need, at_start) - RISE_SLACK_M, need),
-                                 thumb_aux_units)
+        if route is None:
+            at_start = hand_clearance(self.kin.forward(q_now, str(side)), objects, str(side), thumb_aux_units)[0]
+            if at_start < need:
+                route = self._rising(side, q_now, q_target, objects, (at_start - RISE_SLACK_M, need), thumb_aux_units)
         return route, clearance, name
 
     def _clearing(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects: Objects, need: float,

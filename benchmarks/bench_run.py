@@ -2,6 +2,7 @@
 
 Usage: python benchmarks/bench_run.py SKILL.json --task hand_over [--trials 3] [--backend sim]
        [--start-distance 3] [--approach straight] [--perception oracle] [--set FIELD=VALUE ...] [--details]
+       [--only I,J,...]
        python benchmarks/bench_run.py scripted --task hand_over ...
 
 ``scripted`` runs the task's own scripted demonstration at its default layout as the skill (its wrist
@@ -39,6 +40,8 @@ def main() -> None:
     p.add_argument("--approach", default="straight")
     p.add_argument("--perception", default="oracle")
     p.add_argument("--details", action="store_true", help="print each trial's first failed step and its reason")
+    p.add_argument("--only", default="", metavar="I,J,...",
+                   help="run only these trials (the layouts are still drawn in order, so trial i is the same layout)")
     p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                    help="override a numeric RunConfig field, e.g. --set wrap_clearance_m=0.01; a dotted name "
                         "reaches a nested one, e.g. --set tactile_config.f_finger_max=8")
@@ -49,8 +52,11 @@ def main() -> None:
     task = get_task(a.task)
     skill = task_skill(a.task) if a.skill == "scripted" else load_skill(a.skill)
     rng, layout, results = np.random.default_rng(0), None, []
+    only = {int(i) for i in a.only.split(",")} if a.only else set(range(a.trials))
     for trial in range(a.trials):
         layout = random_layout(task, rng, layout)
+        if trial not in only:
+            continue
         options = BackendOptions(seed=trial, start=start_pose(a.start_distance, a.approach, trial),
                                  camera=a.perception == "camera")
         backend = backends.make_backend(a.backend, task, layout, options)

@@ -47,6 +47,10 @@ RELEASE_LIFT_M = 0.08
 """How far a released hand rises before a restart [m]."""
 PREGRASP_BACKOFFS_M = (APPROACH_M, APPROACH_M + 0.03, APPROACH_M + 0.06)
 """Distances back along the palm normal from a grasp at which the robot's pre-grasp may be [m]."""
+OPEN_FINGERS_S = 0.3
+"""Least duration of the fingers' opening in place before a hand leaves beside an object [s]."""
+OPEN_KEEP = np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0])
+"""What of a hand command stays when its fingers open fully: the thumb's rotation (ThumbAux) alone."""
 
 
 class SkillRunner:
@@ -191,13 +195,27 @@ class SkillRunner:
         """The legs of ``routes`` (``vias.py``), in step for both arms; an arm with fewer legs waits at its last.
 
         A leg is a via posture (7,) or a joint path (m, 7) from where the arm is. Arms without a route move to
-        their target on the first leg.
+        their target on the first leg. A hand whose route starts with a path (it leaves beside an object) opens
+        its fingers fully in place first (``_open_fingers``).
         """
+        self._open_fingers([s for s, r in routes.items() if r[0].ndim == 2], closed, height_m)
         for j in range(max((len(r) for r in routes.values()), default=0)):
             legs = {s: r[min(j, len(r) - 1)] for s, r in routes.items()}
             paths = {s: r[j] for s, r in routes.items() if j < len(r) and r[j].ndim == 2}
             vias = {s: leg[-1] if leg.ndim == 2 else leg for s, leg in legs.items()}
             self._move({**targets, **vias}, {}, closed, 0.0, height_m, paths)
+
+    def _open_fingers(self, sides: list[Side], closed: dict[Side, bool], height_m: float) -> None:
+        """The fingers of ``sides`` to 0 (open) in place, the thumb's rotation held (arms still).
+
+        A person's hand relaxes as it lets go; the Revo2's fingers at the demonstrated 130-210 /1000, rising
+        beside Pour Water's tapered cup, lifted it by the rim.
+        """
+        if not sides:
+            return
+        st = self.loop.state
+        motors = {s: self._feedforward.get(s, st.hands[s]) * OPEN_KEEP for s in sides}
+        self._move(dict(st.arm), motors, closed, OPEN_FINGERS_S, height_m)
 
     def _use_robot_pregrasps(self, schedule: Schedule, k: int, attempt: AttemptState,
                              targets: dict[Side, np.ndarray], motors: dict[Side, np.ndarray]) -> None:

@@ -6,7 +6,8 @@ swung the fingers down through it (Pour Water's 20 cm bottle was knocked over th
 hand's swing from its waiting pose to a pre-grasp beside a tall object. Both go over the target first; a hand
 waiting low beside an object rises in place before it crosses over (its thumb clipped the bottle otherwise).
 A hand that starts closer than the clearance (it has just let go of the object) cannot keep it on any leg; it
-leaves by a straight vertical rise instead, which gets no closer than it started, and then crosses over.
+leaves by a straight exit instead, back out level and up, which gets no closer than it started, and
+then crosses over.
 """
 
 from __future__ import annotations
@@ -36,6 +37,13 @@ RISE_SLACK_M = 0.005
 """How much nearer than it started a hand rising out from beside an object may come [m]: the straight-finger
 model of the hand just opened around Pour Water's cup reads 8-13 mm inside it and 2-3 mm deeper on a vertical
 rise (layout 0)."""
+WITHDRAW_M = (0.03, 0.06)
+"""How far an opened hand backs out level, away from where its palm faces, before it rises [m], in the order
+tried (then straight up). Straight up, fingers still round Pour Water's tapered cup lifted it by the rim and
+knocked it 178 mm (the default layout); a Hand Over hand that had put the cup on the tray turned 15-36 mm into
+it on the way up (layout 10)."""
+LEVEL_MIN = 0.3
+"""Least horizontal part of the palm normal for a level withdrawal (a palm facing down rises straight)."""
 
 Objects = Mapping[str, tuple[SE3, ObjectBounds]]
 
@@ -102,7 +110,8 @@ class ViaPlanner:
         if route is None:
             at_start = hand_clearance(self.kin.forward(q_now, str(side)), objects, str(side), thumb_aux_units)[0]
             if at_start < need:
-                route = self._rising(side, q_now, q_target, objects, (at_start - RISE_SLACK_M, need), thumb_aux_units)
+                route = self._rising(side, q_now, q_target, objects, (at_start - RISE_SLACK_M, need), thumb_aux_units,
+                                     clearance)
         return route, clearance, name
 
     def _clearing(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects: Objects, need: float,
@@ -128,31 +137,52 @@ class ViaPlanner:
         return None
 
     def _rising(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects: Objects, need: tuple[float, float],
-                aux: float) -> tuple[np.ndarray, ...] | None:
-        """A straight rise from ``q0`` to a height of ``TRANSIT_LIFTS_M`` over ``q1``, then over it and down.
+                aux: float, direct: float) -> tuple[np.ndarray, ...] | None:
+        """A straight exit from ``q0``: level out (``_withdrawals``), up over ``q1``, then down to it.
 
-        ``need`` is the least clearance [m] of the rise, then of the other legs. Released beside a placed cup,
+        Up to each height of ``TRANSIT_LIFTS_M`` over ``q1`` in turn.
+
+        ``need`` is the least clearance [m] of the exit, then of the other legs. Released beside a placed cup,
         the open hand's joint-space segment up to its next keyframe turned the fingers 18 mm into it (Pour
-        Water); so did every route that started with a joint-space rise.
+        Water); so did every route that started with a joint-space rise. Each withdrawal is tried in turn, at
+        every height. Where no exit keeps ``need[1]`` on its later legs, the one that keeps most is taken if that
+        is clear of every object and beats ``direct`` [m], the clearance of the straight joint-space segment:
+        Hand Over's left, still 26 mm inside the cup it had put on the tray, went straight through it (-30 mm)
+        because the descent to its raised waiting pose, 30 mm clear, kept only 22-28 mm on every exit (layout
+        5). (Taken with legs 12 mm inside the tray, against -13 mm straight, an exit knocked the cup 348 mm.)
         """
         s = str(side)
         T0 = self.kin.forward(q0, s)
-        for lift in TRANSIT_LIFTS_M:
-            qv = self.above(side, q1, lift)
-            if qv is None:
-                continue
-            rise = float(self.kin.forward(qv, s).translation[2] - T0.translation[2])
-            if rise < FAR_M:
-                continue
-            n = int(np.ceil(rise / RISE_STEP_M))
-            poses = [SE3.from_translation((0.0, 0.0, rise * j / n)) @ T0 for j in range(1, n + 1)]
-            path = joint_path(self.kin, s, q0, poses, self.ik)
-            if path is None or min(hand_clearance(self.kin.forward(q, s), objects, s, aux)[0]
-                                   for q in path[1:]) < need[0]:
-                continue
-            if self._route_clearance(side, (path[-1], qv, q1), objects, aux) >= need[1]:
-                return path, qv
-        return None
+        overs = [self.above(side, q1, lift) for lift in TRANSIT_LIFTS_M]
+        best, most = None, max(direct, 0.0)
+        for back in _withdrawals(T0):
+            for qv in overs:
+                path = None if qv is None else self._exit_path(side, q0, T0, back, qv)
+                if path is None or min(hand_clearance(self.kin.forward(q, s), objects, s, aux)[0]
+                                       for q in path[1:]) < need[0]:
+                    continue
+                legs = self._route_clearance(side, (path[-1], qv, q1), objects, aux)
+                if legs >= need[1]:
+                    return path, qv
+                if legs > most:
+                    best, most = (path, qv), legs
+        return best
+
+    def _exit_path(self, side: Side, q0: np.ndarray, T0: SE3, back: np.ndarray, qv: np.ndarray) -> np.ndarray | None:
+        """Joint path (m, 7) [rad] from ``q0``: the EE moved by ``back`` (3,) [m], then up to ``qv``'s EE height.
+
+        None where the rise is shorter than ``FAR_M`` or the path has no IK solution.
+        """
+        s = str(side)
+        back_m = float(np.linalg.norm(back))
+        T_back = SE3.from_translation(back) @ T0
+        rise = float(self.kin.forward(qv, s).translation[2] - T_back.translation[2])
+        if rise < FAR_M:
+            return None
+        n_back, n_up = int(np.ceil(back_m / RISE_STEP_M)), int(np.ceil(rise / RISE_STEP_M))
+        poses = [SE3.from_translation(back * (j / n_back)) @ T0 for j in range(1, n_back + 1)]
+        poses += [SE3.from_translation((0.0, 0.0, rise * j / n_up)) @ T_back for j in range(1, n_up + 1)]
+        return joint_path(self.kin, s, q0, poses, self.ik)
 
     def _route_clearance(self, side: Side, postures: tuple[np.ndarray, ...], objects: Objects, aux: float) -> float:
         """Least clearance [m] of the open hand along the joint-space legs between consecutive ``postures``."""
@@ -160,5 +190,18 @@ class ViaPlanner:
                    for a, b in zip(postures[:-1], postures[1:], strict=True))
 
 
-__all__ = ["ENTRY_LIFT_M", "FAR_M", "RISE_SLACK_M", "RISE_STEP_M", "TRANSIT_CLEARANCE_M", "TRANSIT_LIFTS_M",
-           "WAIT_LIFTS_M", "ViaPlanner"]
+def _withdrawals(T_robot_ee: SE3) -> list[np.ndarray]:
+    """Displacements (3,) [m] an exit may start with, in order.
+
+    Level against the palm normal by each of ``WITHDRAW_M`` (not where the palm faces down: ``LEVEL_MIN``), then
+    none.
+    """
+    level = -T_robot_ee.rotation.as_matrix()[:, 2]
+    level[2] = 0.0
+    norm = float(np.linalg.norm(level))
+    backs = [level * (d / norm) for d in WITHDRAW_M] if norm >= LEVEL_MIN else []
+    return [*backs, np.zeros(3)]
+
+
+__all__ = ["ENTRY_LIFT_M", "FAR_M", "LEVEL_MIN", "RISE_SLACK_M", "RISE_STEP_M", "TRANSIT_CLEARANCE_M",
+           "TRANSIT_LIFTS_M", "WAIT_LIFTS_M", "WITHDRAW_M", "ViaPlanner"]

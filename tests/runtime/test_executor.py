@@ -263,3 +263,41 @@ def test_a_hand_opening_over_several_keyframes_is_checked_through_the_grasp_it_a
     expected = next(e.T_ee_object for e in at.expectations if e.side is Side.RIGHT and e.object == "bottle")
     shift = float(np.linalg.norm(expected.translation - measured.translation))
     assert shift < 0.002, f"knot {partly} checked through a grasp {1000 * shift:.0f} mm from the measured one"
+
+
+class CommandRecorder(GraspingFake):
+    """Keeps every command sent: (arm targets, hand motors) per side."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.sent = []
+
+    def command(self, command):
+        sent = super().command(command)
+        self.sent.append(sent)
+        return sent
+
+
+def test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_moves():
+    """Hand Over's left hand rises from beside the tray (its first move) and from the cup it put down: each time
+    its fingers first go to 0 with the thumb's rotation held and the arm still, then the arm moves."""
+    from praxis_cli.runtime.clearance import object_bounds
+
+    task, log = get_task("hand_over"), EventLog()
+    backend = CommandRecorder(task.default_layout().poses, StartPose())
+    backend.connect()
+    executor = Executor(backend, OracleEstimator(backend.object_poses, EXACT), TargetSeekingPlanner(),
+                        AlwaysSucceeds(), RunConfig(navigate=False), log=log, obstacles=object_bounds(task))
+    executor.run([task_skill("hand_over")])
+    rises = [t for t in log.texts if t.startswith("left rises from beside")]
+    assert len(rises) == 2
+    rows = [(c.arm_q[Side.LEFT], c.hand_motors[Side.LEFT]) for c in backend.sent
+            if Side.LEFT in c.arm_q and Side.LEFT in c.hand_motors]
+    fingers = [0, 2, 3, 4, 5]
+    opened = [n for n in range(1, len(rows) - 10) if rows[n - 1][1][fingers].any() and not rows[n][1][fingers].any()]
+
+    def in_place(n: int) -> bool:  # opened over several ticks, the arm held, the thumb's rotation too; then it moves
+        start = next(j for j in range(n, 0, -1) if not np.allclose(rows[j - 1][0], rows[n][0]))
+        return n - start >= 5 and rows[n][1][1] == rows[start][1][1] and not np.allclose(rows[n + 10][0], rows[n][0])
+
+    assert sum(in_place(n) for n in opened) == len(rises)

@@ -137,12 +137,13 @@ def test_run_log_holds_every_topic(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("task_name", "seed"), [("hand_over", None), ("hand_over", 0), ("pour_water", 0)])
+@pytest.mark.parametrize(("task_name", "seed"), [("hand_over", None), ("hand_over", 0), ("pour_water", None),
+                                               ("pour_water", 0)])
 def test_the_mediapipe_sample_skill_completes_every_step(task_name, seed):
     """The committed sample skill (MediaPipe, the README main job's compile; ``test_sample_skills`` keeps it in
-    step with the compiler): 3 m straight, oracle perception. Pour Water at its default layout is one of the
-    skill's failures (the cup is knocked over as the left hand leaves it after its place; docs/RUNTIME.md), not
-    pinned here."""
+    step with the compiler): 3 m straight, oracle perception. Pour Water's default layout completes since its
+    left hand opens fully and backs out level before it rises from the cup it put down (docs/RUNTIME.md,
+    session 14)."""
     task = get_task(task_name)
     skill = load_skill(Path(__file__).parents[2] / "skills" / f"{task_name}.skill.json")
     layout = task.default_layout() if seed is None else random_layout(task, np.random.default_rng(seed))

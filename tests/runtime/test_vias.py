@@ -4,14 +4,27 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics, IKOptions
+from praxis_cli.runtime import vias
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
-from praxis_cli.runtime.vias import RISE_SLACK_M, TRANSIT_CLEARANCE_M, WAIT_LIFTS_M, ViaPlanner
+from praxis_cli.runtime.vias import (
+    RISE_SLACK_M,
+    RISE_STEP_M,
+    TRANSIT_CLEARANCE_M,
+    WAIT_LIFTS_M,
+    WITHDRAW_M,
+    ViaPlanner,
+    _withdrawals,
+)
 
 _DOWN = SE3.from_rpy_xyz((np.pi, 0.0, 0.0), (0.0, 0.0, 0.0)).rotation  # palm down, fingers along robot x
 
 
 def _posture(kin: ArmKinematics, xyz: tuple[float, float, float]) -> np.ndarray:
-    result = kin.solve_ik(SE3(_DOWN, np.array(xyz)), "left", None, IKOptions())
+    return _solved(kin, SE3(_DOWN, np.array(xyz)))
+
+
+def _solved(kin: ArmKinematics, T: SE3) -> np.ndarray:
+    result = kin.solve_ik(T, "left", None, IKOptions())
     assert result.success
     return np.array(result.q)
 
@@ -82,3 +95,52 @@ def test_a_waiting_hand_beside_an_object_is_raised_clear_and_a_clear_one_is_left
     assert T1.translation[2] - T0.translation[2] <= max(WAIT_LIFTS_M) + 2e-3
     q_far = _posture(kin, (0.25, 0.20, 0.30))
     assert planner.clear_of(Side.LEFT, q_far, cup, 0.0) is None
+
+
+def test_a_hand_opened_round_a_cup_backs_out_level_then_rises():
+    """The scripted Pour Water release: the palm faces down and in, toward the cup it wrapped. The exit first
+    backs out level, against the palm normal's horizontal part (``WITHDRAW_M``), then rises vertically, never
+    nearer than it started, the hand's rotation kept."""
+    kin = ArmKinematics()
+    planner = ViaPlanner(kin, IKOptions())
+    rotation = SE3.from_rpy_xyz((np.radians(140.0), 0.0, 0.0), (0.0, 0.0, 0.0)).rotation  # palm normal (0, -.64, -.77)
+    p = np.array((0.30, 0.22, 0.08))
+    cup = {"cup": (SE3.from_translation(p + (0.045, -0.030, -0.069)), ObjectBounds(0.0337, 0.0, 0.08))}
+    q_now, q_target = (_solved(kin, SE3(rotation, xyz)) for xyz in (p, p + (0.0, 0.065, 0.136)))
+    T0 = kin.forward(q_now, "left")
+    at_start = hand_clearance(T0, cup, "left")[0]
+    assert at_start < TRANSIT_CLEARANCE_M
+    route, _, name = planner.transit(Side.LEFT, q_now, q_target, cup, 0.0)
+    assert name == "cup" and route is not None and route[0].ndim == 2
+    moves = [kin.forward(q, "left").translation - T0.translation for q in route[0]]
+    out = int(np.ceil(WITHDRAW_M[0] / RISE_STEP_M))
+    for j in range(1, out + 1):  # level, away from where the palm faces (+y here) ...
+        assert np.allclose(moves[j], (0.0, WITHDRAW_M[0] * j / out, 0.0), atol=1e-3)
+    for m in moves[out + 1:]:  # ... then straight up
+        assert np.allclose(m[:2], moves[out][:2], atol=1e-3) and m[2] > 0.0
+    for q in route[0][1:]:
+        T = kin.forward(q, "left")
+        assert T.rotation.angle_to(T0.rotation) < 0.01
+        assert hand_clearance(T, cup, "left")[0] >= at_start - RISE_SLACK_M
+
+
+def test_a_palm_facing_down_rises_without_withdrawal():
+    kin = ArmKinematics()
+    assert [b.tolist() for b in _withdrawals(kin.forward(_posture(kin, (0.3, 0.2, 0.1)), "left"))] == [[0.0] * 3]
+
+
+def test_an_exit_that_cannot_keep_the_clearance_is_taken_only_if_it_beats_the_straight_move(monkeypatch):
+    """No exit's later legs keep the transit clearance: the best is taken if it is clear of the objects and keeps
+    more than the straight joint-space segment does, else the hand goes straight (no route)."""
+    kin = ArmKinematics()
+    planner = ViaPlanner(kin, IKOptions())
+    rotation = SE3.from_rpy_xyz((np.radians(140.0), 0.0, 0.0), (0.0, 0.0, 0.0)).rotation
+    p = np.array((0.30, 0.22, 0.08))
+    cup = {"cup": (SE3.from_translation(p + (0.045, -0.030, -0.069)), ObjectBounds(0.0337, 0.0, 0.08))}
+    q_now, q_target = (_solved(kin, SE3(rotation, xyz)) for xyz in (p, p + (0.0, 0.065, 0.136)))
+    for direct in (0.01, -0.02):  # the straight segment's clearance [m]
+        monkeypatch.setattr(vias, "segment_clearance", lambda *args, direct=direct, **kw: (direct, "cup"))
+        for legs, taken in ((max(direct, 0.0) + 0.005, True), (direct - 0.005, False), (-0.01, False)):
+            monkeypatch.setattr(planner, "_route_clearance", lambda *args, legs=legs: legs)
+            route = planner.transit(Side.LEFT, q_now, q_target, cup, 0.0)[0]
+            assert (route is not None and route[0].ndim == 2) == taken, (direct, legs)

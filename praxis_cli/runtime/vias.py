@@ -138,18 +138,18 @@ class ViaPlanner:
 
     def _rising(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects: Objects, need: tuple[float, float],
                 aux: float, direct: float) -> tuple[np.ndarray, ...] | None:
-        """A straight exit from ``q0``: level out (``_withdrawals``), up over ``q1``, then down to it.
+        """An exit from ``q0``: out level (``_withdrawals``), straight up, then over ``q1`` and down to it.
 
-        Up to each height of ``TRANSIT_LIFTS_M`` over ``q1`` in turn.
+        Each withdrawal is tried up to each height of ``TRANSIT_LIFTS_M`` over ``q1`` in turn. ``need`` is the
+        least clearance [m] of the exit, then of the other legs. Released beside a placed cup, the open hand's
+        joint-space segment up to its next keyframe turned the fingers 18 mm into it (Pour Water); so did every
+        route that started with a joint-space rise.
 
-        ``need`` is the least clearance [m] of the exit, then of the other legs. Released beside a placed cup,
-        the open hand's joint-space segment up to its next keyframe turned the fingers 18 mm into it (Pour
-        Water); so did every route that started with a joint-space rise. Each withdrawal is tried in turn, at
-        every height. Where no exit keeps ``need[1]`` on its later legs, the one that keeps most is taken if that
-        is clear of every object and beats ``direct`` [m], the clearance of the straight joint-space segment:
-        Hand Over's left, still 26 mm inside the cup it had put on the tray, went straight through it (-30 mm)
-        because the descent to its raised waiting pose, 30 mm clear, kept only 22-28 mm on every exit (layout
-        5). (Taken with legs 12 mm inside the tray, against -13 mm straight, an exit knocked the cup 348 mm.)
+        Where no exit keeps ``need[1]`` on its later legs, the one that keeps most is taken if that is clear of
+        every object and beats ``direct`` [m], the clearance of the straight joint-space segment: Hand Over's
+        left, still 26 mm inside the cup it had put on the tray, went straight through it (-30 mm) because the
+        descent to its raised waiting pose, 30 mm clear, kept only 22-28 mm on every exit (layout 5). (Taken with
+        legs 12 mm inside the tray, against -13 mm straight, an exit knocked the cup 348 mm.)
         """
         s = str(side)
         T0 = self.kin.forward(q0, s)

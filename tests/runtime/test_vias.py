@@ -29,6 +29,16 @@ def _solved(kin: ArmKinematics, T: SE3) -> np.ndarray:
     return np.array(result.q)
 
 
+def _wrap_scene(kin: ArmKinematics) -> tuple[np.ndarray, np.ndarray, dict[str, tuple[SE3, ObjectBounds]]]:
+    """The scripted Pour Water release: the left palm faces down and in (normal (0, -.64, -.77)), 22 mm inside the
+    cup it wrapped by the clearance model; its next target 15 cm up and away."""
+    rotation = SE3.from_rpy_xyz((np.radians(140.0), 0.0, 0.0), (0.0, 0.0, 0.0)).rotation
+    p = np.array((0.30, 0.22, 0.08))
+    cup = {"cup": (SE3.from_translation(p + (0.045, -0.030, -0.069)), ObjectBounds(0.0337, 0.0, 0.08))}
+    q_now, q_target = (_solved(kin, SE3(rotation, xyz)) for xyz in (p, p + (0.0, 0.065, 0.136)))
+    return q_now, q_target, cup
+
+
 def _scene(kin: ArmKinematics) -> tuple[np.ndarray, np.ndarray, dict[str, tuple[SE3, ObjectBounds]]]:
     """The left hand beside a tray, its next target 30 cm to its right, a cup in between."""
     q_now, q_target = _posture(kin, (0.30, 0.30, 0.12)), _posture(kin, (0.30, 0.0, 0.12))
@@ -103,10 +113,7 @@ def test_a_hand_opened_round_a_cup_backs_out_level_then_rises():
     nearer than it started, the hand's rotation kept."""
     kin = ArmKinematics()
     planner = ViaPlanner(kin, IKOptions())
-    rotation = SE3.from_rpy_xyz((np.radians(140.0), 0.0, 0.0), (0.0, 0.0, 0.0)).rotation  # palm normal (0, -.64, -.77)
-    p = np.array((0.30, 0.22, 0.08))
-    cup = {"cup": (SE3.from_translation(p + (0.045, -0.030, -0.069)), ObjectBounds(0.0337, 0.0, 0.08))}
-    q_now, q_target = (_solved(kin, SE3(rotation, xyz)) for xyz in (p, p + (0.0, 0.065, 0.136)))
+    q_now, q_target, cup = _wrap_scene(kin)
     T0 = kin.forward(q_now, "left")
     at_start = hand_clearance(T0, cup, "left")[0]
     assert at_start < TRANSIT_CLEARANCE_M
@@ -134,10 +141,7 @@ def test_an_exit_that_cannot_keep_the_clearance_is_taken_only_if_it_beats_the_st
     more than the straight joint-space segment does, else the hand goes straight (no route)."""
     kin = ArmKinematics()
     planner = ViaPlanner(kin, IKOptions())
-    rotation = SE3.from_rpy_xyz((np.radians(140.0), 0.0, 0.0), (0.0, 0.0, 0.0)).rotation
-    p = np.array((0.30, 0.22, 0.08))
-    cup = {"cup": (SE3.from_translation(p + (0.045, -0.030, -0.069)), ObjectBounds(0.0337, 0.0, 0.08))}
-    q_now, q_target = (_solved(kin, SE3(rotation, xyz)) for xyz in (p, p + (0.0, 0.065, 0.136)))
+    q_now, q_target, cup = _wrap_scene(kin)
     for direct in (0.01, -0.02):  # the straight segment's clearance [m]
         monkeypatch.setattr(vias, "segment_clearance", lambda *args, direct=direct, **kw: (direct, "cup"))
         for legs, taken in ((max(direct, 0.0) + 0.005, True), (direct - 0.005, False), (-0.01, False)):

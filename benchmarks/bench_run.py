@@ -52,7 +52,7 @@ def main() -> None:
     task = get_task(a.task)
     skill = task_skill(a.task) if a.skill == "scripted" else load_skill(a.skill)
     rng, layout, results = np.random.default_rng(0), None, []
-    only = {int(i) for i in a.only.split(",")} if a.only else set(range(a.trials))
+    only = _trials(p, a.only, a.trials)
     for trial in range(a.trials):
         layout = random_layout(task, rng, layout)
         if trial not in only:
@@ -72,6 +72,16 @@ def main() -> None:
     med = np.median([r.compute_ms[0] for r in results])
     p99 = np.max([r.compute_ms[1] for r in results])
     print(f"runtime compute per 50 Hz tick (excl. physics/rendering): median {med:.3f} ms, p99 {p99:.3f} ms")
+
+
+def _trials(parser: argparse.ArgumentParser, only: str, trials: int) -> set[int]:
+    """The trial numbers of ``--only`` (all ``trials`` when empty); a parser error for anything else."""
+    if not only:
+        return set(range(trials))
+    items = [i.strip() for i in only.split(",")]
+    if not all(i.isdigit() and int(i) < trials for i in items):
+        parser.error(f"--only is {only!r}, expected trial numbers 0..{trials - 1} separated by commas")
+    return {int(i) for i in items}
 
 
 def _override(config: object, name: str, value: str) -> object:

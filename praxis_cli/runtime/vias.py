@@ -40,8 +40,8 @@ rise (layout 0)."""
 WITHDRAW_M = (0.03, 0.06)
 """How far an opened hand backs out level, away from where its palm faces, before it rises [m], in the order
 tried (then straight up). Straight up, fingers still round Pour Water's tapered cup lifted it by the rim and
-knocked it 178 mm (the default layout); a Hand Over hand that had put the cup on the tray turned 15-36 mm into
-it on the way up (layout 10)."""
+knocked it 178 mm (the default layout); a Hand Over hand that had put the cup on the tray dipped 15-36 mm into
+it on the way up by the clearance model (layout 10)."""
 LEVEL_MIN = 0.3
 """Least horizontal part of the palm normal for a level withdrawal (a palm facing down rises straight)."""
 
@@ -78,8 +78,7 @@ class ViaPlanner:
         clearance model, knocked it off Hand Over's tray on its way down (layout 9).
         """
         def clear(posture: np.ndarray) -> bool:
-            T = self.kin.forward(posture, str(side))
-            return hand_clearance(T, objects, str(side), thumb_aux_units)[0] >= TRANSIT_CLEARANCE_M
+            return self._clearance(side, posture, objects, thumb_aux_units) >= TRANSIT_CLEARANCE_M
 
         if not objects or clear(q):
             return None
@@ -100,15 +99,14 @@ class ViaPlanner:
         """
         if not objects or not self.far(side, q_now, q_target):
             return None, np.inf, ""
-        at_target = hand_clearance(self.kin.forward(q_target, str(side)), objects, str(side), thumb_aux_units)[0]
-        need = min(TRANSIT_CLEARANCE_M, at_target - 1e-3)
+        need = min(TRANSIT_CLEARANCE_M, self._clearance(side, q_target, objects, thumb_aux_units) - 1e-3)
         clearance, name = segment_clearance(self.kin, str(side), q_now, q_target, objects,
                                             thumb_aux_units=thumb_aux_units)
         if clearance >= need:
             return None, clearance, ""
         route = self._clearing(side, q_now, q_target, objects, need, thumb_aux_units)
         if route is None:
-            at_start = hand_clearance(self.kin.forward(q_now, str(side)), objects, str(side), thumb_aux_units)[0]
+            at_start = self._clearance(side, q_now, objects, thumb_aux_units)
             if at_start < need:
                 route = self._rising(side, q_now, q_target, objects, (at_start - RISE_SLACK_M, need), thumb_aux_units,
                                      clearance)
@@ -151,15 +149,13 @@ class ViaPlanner:
         descent to its raised waiting pose, 30 mm clear, kept only 22-28 mm on every exit (layout 5). (Taken with
         legs 12 mm inside the tray, against -13 mm straight, an exit knocked the cup 348 mm.)
         """
-        s = str(side)
-        T0 = self.kin.forward(q0, s)
+        T0 = self.kin.forward(q0, str(side))
         overs = [self.above(side, q1, lift) for lift in TRANSIT_LIFTS_M]
         best, most = None, max(direct, 0.0)
         for back in _withdrawals(T0):
             for qv in overs:
                 path = None if qv is None else self._exit_path(side, q0, T0, back, qv)
-                if path is None or min(hand_clearance(self.kin.forward(q, s), objects, s, aux)[0]
-                                       for q in path[1:]) < need[0]:
+                if path is None or min(self._clearance(side, q, objects, aux) for q in path[1:]) < need[0]:
                     continue
                 legs = self._route_clearance(side, (path[-1], qv, q1), objects, aux)
                 if legs >= need[1]:
@@ -183,6 +179,10 @@ class ViaPlanner:
         poses = [SE3.from_translation(back * (j / n_back)) @ T0 for j in range(1, n_back + 1)]
         poses += [SE3.from_translation((0.0, 0.0, rise * j / n_up)) @ T_back for j in range(1, n_up + 1)]
         return joint_path(self.kin, s, q0, poses, self.ik)
+
+    def _clearance(self, side: Side, q: np.ndarray, objects: Objects, aux: float) -> float:
+        """Least clearance [m] of the open hand at the posture ``q`` (7,) [rad] from ``objects``."""
+        return hand_clearance(self.kin.forward(q, str(side)), objects, str(side), aux)[0]
 
     def _route_clearance(self, side: Side, postures: tuple[np.ndarray, ...], objects: Objects, aux: float) -> float:
         """Least clearance [m] of the open hand along the joint-space legs between consecutive ``postures``."""

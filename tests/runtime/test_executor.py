@@ -6,6 +6,7 @@ import pytest
 from praxis_cli.backends.fake import FakeBackend
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.perception.objects.oracle import OracleConfig, OracleEstimator
+from praxis_cli.runtime.clearance import object_bounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.executor import Executor
 from praxis_cli.runtime.interface import StartPose
@@ -281,8 +282,6 @@ class CommandRecorder(GraspingFake):
 def test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_moves():
     """Hand Over's left hand rises from beside the tray (its first move) and from the cup it put down: each time
     its fingers first go to 0 with the thumb's rotation held and the arm still, then the arm moves."""
-    from praxis_cli.runtime.clearance import object_bounds
-
     task, log = get_task("hand_over"), EventLog()
     backend = CommandRecorder(task.default_layout().poses, StartPose())
     backend.connect()

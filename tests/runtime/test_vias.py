@@ -125,6 +125,7 @@ def test_a_hand_opened_round_a_cup_backs_out_level_then_rises():
         assert np.allclose(moves[j], (0.0, WITHDRAW_M[0] * j / out, 0.0), atol=1e-3)
     for m in moves[out + 1:]:  # ... then straight up
         assert np.allclose(m[:2], moves[out][:2], atol=1e-3) and m[2] > 0.0
+    assert np.linalg.norm(moves[-1][:2]) >= 0.02  # it left the cup sideways, not only up
     for q in route[0][1:]:
         T = kin.forward(q, "left")
         assert T.rotation.angle_to(T0.rotation) < 0.01

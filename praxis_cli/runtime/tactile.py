@@ -7,6 +7,13 @@ friction, up to a ceiling: see below). The regulator acts on the hand motor comm
 feed-forward closure: an integral law moves each contacting finger's motor by k_f (f*_n,i - f_n,i), at most
 ``band_units`` below the feed-forward command.
 
+Squeeze fast, yield slowly: k_f is 60 units/(N s) while a finger presses less than its target and 15 while it
+presses more. At 60 both ways, Pour Water's left fingers limit-cycled on the paper cup between 0 and 25 N about
+twice a second (one finger's overshoot opened it off the cup within 0.1 s, it closed again at the seek speed,
+and its neighbour, across the cup's pivot, went the other way) and walked the cup 65 deg round in a still hand;
+at 15 both ways the grip settles at its target within 0.3 N, but a hand taking Hand Over's cup from the other
+rose to its grip too slowly and lost the cup at the hand-over (10 of the first 16 layouts failed).
+
 The opposed thumb is the anchor the four fingers press against: the integral law only closes it (toward f*),
 never opens it below its contact stop (below). By force balance it carries the sum of the finger forces, part
 of it on its proximal link, where the Revo2 has no sensor, so its fingertip reading is not its share of the
@@ -69,7 +76,9 @@ class TactileConfig:
         f_finger_max: Ceiling of a finger's target normal force (the slip condition included) [N].
         mu: (5,) friction coefficient per finger.
         delta: Friction safety margin (0 < delta < mu).
-        gain_units_per_n_s: Integral gain from force error to motor command [units / (N s)].
+        gain_units_per_n_s: Integral gain from force error to motor command while a finger presses less than
+            its target (closing) [units / (N s)].
+        open_gain_units_per_n_s: The same while it presses more (opening) [units / (N s)].
         band_units: Largest opening below the feed-forward motor command [units].
         close_band_units: Largest closing past a finger's position at first contact [units] (anti-windup).
         seek_units_per_s: Closing speed of a finger without contact while the grasp is held [units/s].
@@ -87,6 +96,7 @@ class TactileConfig:
     mu: tuple[float, ...] = (0.8, 0.8, 0.8, 0.8, 0.8)
     delta: float = 0.2
     gain_units_per_n_s: float = 60.0
+    open_gain_units_per_n_s: float = 15.0
     band_units: float = 100.0
     close_band_units: float = 250.0
     seek_units_per_s: float = 800.0
@@ -213,8 +223,9 @@ class TactileRegulator:
         targets = finger_targets(f_star, reading.tangential_force_n, c_cfg)
         error = np.where(c, targets - reading.normal_force_n, 0.0)
         error = np.where(CLOSE_ONLY, np.maximum(error, 0.0), error)
+        gain = np.where(error > 0.0, c_cfg.gain_units_per_n_s, c_cfg.open_gain_units_per_n_s)
         for finger, motor in enumerate(FINGER_MOTOR):
-            seek[motor] += c_cfg.gain_units_per_n_s * error[finger] * dt
+            seek[motor] += gain[finger] * error[finger] * dt
         self._offset(ff, seek)
         self._move_caps(seek)
         return self._output(ff, True, c, f_star, targets)

@@ -11,8 +11,9 @@ Squeeze fast, yield slowly: k_f is 60 units/(N s) while a finger presses less th
 presses more. At 60 both ways, Pour Water's left fingers limit-cycled on the paper cup between 0 and 25 N about
 twice a second (one finger's overshoot opened it off the cup within 0.1 s, it closed again at the seek speed,
 and its neighbour, across the cup's pivot, went the other way) and walked the cup 65 deg round in a still hand;
-at 15 both ways the grip settles at its target within 0.3 N, but a hand taking Hand Over's cup from the other
-rose to its grip too slowly and lost the cup at the hand-over (10 of the first 16 layouts failed).
+at 15 both ways the grip settles at its target within 0.3 N, but Hand Over lost its cup far more often, at the
+hand-over and on the tray (10 of its first 16 layouts failed). Over 33 layouts 60 / 15 completes Pour Water in
+31 (26 at 60 / 60) and Hand Over in 20 (23; docs/RUNTIME.md).
 
 The opposed thumb is the anchor the four fingers press against: the integral law only closes it (toward f*),
 never opens it below its contact stop (below). By force balance it carries the sum of the finger forces, part

@@ -100,12 +100,13 @@ def test_a_pressed_finger_closes_at_most_the_close_band_past_its_contact_but_the
 
 
 def test_a_finger_squeezes_at_the_closing_gain_and_yields_at_the_slower_opening_gain():
-    """Under its 8 N target by 4 N the index closes 60 * 4 * 0.02 units a tick; over it by 8 N it opens 15 * 8 * 0.02."""
+    """4 N under its 8 N target the index closes 60 * 4 * 0.02 units a tick; 8 N over it, it opens 15 * 8 * 0.02."""
     cfg = TactileConfig(min_contacts=2, f_min=8.0, f_max=8.0, gain_units_per_n_s=60.0, open_gain_units_per_n_s=15.0,
                         contact_margin_units=50.0)
     for index_n, expected in ((4.0, 450 + 10 * 4.8), (16.0, 450 - 10 * 2.4)):
         reg = TactileRegulator(cfg)
         reading = TactileReading(np.array([8.0, index_n, 8.0, 8.0, 8.0]), np.zeros((5, 2)), np.full(5, 1e-4))
-        outs = [reg.step(np.full(6, 700.0), reading, closed=True, dt=0.02, measured=np.full(6, 400.0)) for _ in range(10)]
+        measured = np.full(6, 400.0)
+        outs = [reg.step(np.full(6, 700.0), reading, closed=True, dt=0.02, measured=measured) for _ in range(10)]
         assert outs[-1].engaged and outs[-1].motors[2] == round(expected)
         assert outs[-1].motors[[0, 3, 4, 5]].tolist() == [450] * 4  # at their target: held at their contact stop

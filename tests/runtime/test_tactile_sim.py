@@ -15,38 +15,47 @@ FINGERS = [1, 2, 3]
 """Index, middle and ring: the fingers the scripted side grasp closes on the cup (the thumb opposes them)."""
 
 
-def _regulated_hold(config: TactileConfig, seconds: float = 3.0, still_s: float = 1.0) -> tuple[np.ndarray, float]:
-    """Lift the cup with the scripted grasp, then regulate the still hand for ``seconds`` [s].
+HOLD_S, STILL_S = 3.0, 1.0
+"""How long the still hand is regulated [s], and the last part of it that is checked [s]."""
 
-    Returns the fingertip normal forces per tick (T, 5) [N] and how far the cup turned in the last
-    ``still_s`` [s] [deg].
+
+def _regulated_hold(config: TactileConfig) -> tuple[np.ndarray, float]:
+    """Lift the cup with the scripted grasp, then regulate the still hand for ``HOLD_S``.
+
+    Returns the fingertip normal forces per tick (T, 5) [N] and how far the cup turned in the last ``STILL_S``
+    [deg].
     """
     waypoints = cup_grasp_waypoints(TASK.default_layout())
     with MujocoSimBackend(TASK, options=SimOptions(intrinsics=scaled_intrinsics(160, 120))) as b:
         close_on_cup(b, waypoints)
         move_arm(b, Side.RIGHT, waypoints[2], waypoints[3], 0.75)
         feedforward, regulator, forces = b.observe().hand_motors[Side.RIGHT], TactileRegulator(config), []
-        for i in range(round(seconds / CONTROL_DT_S)):
-            if i == round((seconds - still_s) / CONTROL_DT_S):
-                before = b.object_poses()["cup"].rotation
-            obs = b.observe()
-            out = regulator.step(feedforward, obs.tactile[Side.RIGHT], True, CONTROL_DT_S, obs.hand_motors[Side.RIGHT])
-            b.command(Command({}, None, {Side.RIGHT: out.motors}, None))
-            b.tick()
-            forces.append(obs.tactile[Side.RIGHT].normal_force_n)
+
+        def regulate(seconds: float) -> None:
+            for _ in range(round(seconds / CONTROL_DT_S)):
+                obs = b.observe()
+                out = regulator.step(feedforward, obs.tactile[Side.RIGHT], True, CONTROL_DT_S,
+                                     obs.hand_motors[Side.RIGHT])
+                b.command(Command({}, None, {Side.RIGHT: out.motors}, None))
+                b.tick()
+                forces.append(obs.tactile[Side.RIGHT].normal_force_n)
+
+        regulate(HOLD_S - STILL_S)
+        before = b.object_poses()["cup"].rotation
+        regulate(STILL_S)
         turn = before.inverse() @ b.object_poses()["cup"].rotation
         return np.array(forces), float(np.rad2deg(np.linalg.norm(turn.log())))
 
 
 def test_the_regulated_grip_settles_at_its_target_and_keeps_the_cup_still():
-    """Over the last second every finger stays in contact at a steady force near f*, and the cup keeps still.
+    """Over the last ``STILL_S`` every finger stays in contact at a steady force near f*, and the cup keeps still.
 
     The regulator's opening gain is the lower one: at 60 units/(N s) both ways the fingers limit-cycled between 0
     and 25 N in Pour Water and walked its cup 65 deg round in a still hand (``runtime/tactile.py``).
     """
     cfg = TactileConfig()
     forces, turn_deg = _regulated_hold(cfg)
-    last = forces[-round(1.0 / CONTROL_DT_S):, FINGERS]
+    last = forces[-round(STILL_S / CONTROL_DT_S):, FINGERS]
     assert last.min() > cfg.tau_n, last.min(axis=0)
     assert np.ptp(last, axis=0).max() < 1.5, np.ptp(last, axis=0)
     assert np.abs(np.median(last, axis=0) - cfg.f_max).max() < 2.0, np.median(last, axis=0)

@@ -44,6 +44,13 @@ its flexion measures near 0 whatever it is commanded (its proximal link rests on
 closure carried on past the contact point would otherwise squeeze the Revo2 fingers at full effort (40 N
 pinches tip a 10 g paper cup over in simulation). The cap is dropped when the demonstrated command opens
 more than twice the margin below the highest command it gave since the contact (a release).
+
+The anchor gives: the thumb's rotation (ThumbAux, 0.5 N m) is the weakest joint of the grip. Once the measured
+rotation has been pushed back more than ``thumb_give_units`` from where it stood when the grasp became stable,
+the fingers no longer close (they may still yield). Closing then only pushes the object through the gap: at
+Hand Over's hand-over (layout 5), once the giving hand was gone, the left's four fingers sat 0.1-0.5 N under
+their 8 N target, kept closing (440 -> 515 units in 1.5 s) without their force rising, the thumb's rotation was
+pushed back from 938 to 636, and the cup slid out of a still grip.
 """
 
 from __future__ import annotations
@@ -85,6 +92,10 @@ class TactileConfig:
         seek_units_per_s: Closing speed of a finger without contact while the grasp is held [units/s].
         min_indentation_change_m: Smallest Δx used in a stiffness sample [m].
         contact_margin_units: How far past its position at first contact a finger is commanded [units].
+        grip_tolerance_n: How far under its target a touching finger may press while the grasp counts as
+            gripped (:attr:`RegulatorState.gripped`) [N].
+        thumb_give_units: How far the measured thumb rotation may be pushed back from where it stood when the
+            grasp became stable before the fingers stop closing [units].
     """
 
     tau_n: float = 0.3
@@ -103,6 +114,8 @@ class TactileConfig:
     seek_units_per_s: float = 800.0
     min_indentation_change_m: float = 1e-5
     contact_margin_units: float = 50.0
+    grip_tolerance_n: float = 1.0
+    thumb_give_units: float = 30.0
 
     def as_dict(self) -> dict[str, object]:
         """The parameters as a JSON-ready dict."""
@@ -152,6 +165,10 @@ class RegulatorState:
     previous: TactileReading | None = None
     kappa: float | None = None
     engaged: bool = False
+    gripped: bool = False
+    """Engaged, and no touching finger presses more than ``grip_tolerance_n`` under its target."""
+    thumb_anchor_units: float | None = None
+    """The measured thumb rotation (ThumbAux) when the grasp became stable [units]."""
 
 
 @dataclass(frozen=True)
@@ -202,7 +219,7 @@ class TactileRegulator:
         c_cfg, st = self.config, self.state
         ff = np.asarray(feedforward, float)
         c = contacts(reading.normal_force_n, c_cfg.tau_n)
-        self._update_caps(ff, c, measured)
+        self._update_caps(ff, c, measured, closed)
         if not closed:
             pins = (st.cap_units, st.contact_units, st.peak_ff_units, st.previous_ff_units)
             self.reset()
@@ -216,6 +233,7 @@ class TactileRegulator:
         for finger, motor in enumerate(FINGER_MOTOR):
             seek[motor] = 0.0 if c[finger] else c_cfg.seek_units_per_s * dt
         if not stable(c, c_cfg.min_contacts):
+            st.gripped = False
             self._offset(ff, seek)
             self._move_caps(seek)
             return self._output(ff, False, c, 0.0, np.zeros(5))
@@ -223,6 +241,9 @@ class TactileRegulator:
         f_star = grasp_force(st.kappa if st.kappa is not None else 0.0, c_cfg)
         targets = finger_targets(f_star, reading.tangential_force_n, c_cfg)
         error = np.where(c, targets - reading.normal_force_n, 0.0)
+        st.gripped = bool(np.all(error <= c_cfg.grip_tolerance_n))
+        if self._thumb_gives(measured):
+            error = np.minimum(error, 0.0)
         error = np.where(CLOSE_ONLY, np.maximum(error, 0.0), error)
         gain = np.where(error > 0.0, c_cfg.gain_units_per_n_s, c_cfg.open_gain_units_per_n_s)
         for finger, motor in enumerate(FINGER_MOTOR):
@@ -230,6 +251,15 @@ class TactileRegulator:
         self._offset(ff, seek)
         self._move_caps(seek)
         return self._output(ff, True, c, f_star, targets)
+
+    def _thumb_gives(self, measured: np.ndarray | None) -> bool:
+        """Whether the thumb's rotation has been pushed back past ``thumb_give_units`` (anchored on first call)."""
+        if measured is None:
+            return False
+        st, aux = self.state, float(measured[1])
+        if st.thumb_anchor_units is None:
+            st.thumb_anchor_units = aux
+        return aux < st.thumb_anchor_units - self.config.thumb_give_units
 
     def _output(self, ff: np.ndarray, engaged: bool, c: np.ndarray, f_star: float,
                 targets: np.ndarray) -> TactileOutput:
@@ -239,11 +269,14 @@ class TactileRegulator:
         st.last_units = units
         return TactileOutput(_motors(units), engaged, c, f_star, targets, st.kappa)
 
-    def _update_caps(self, ff: np.ndarray, c: np.ndarray, measured: np.ndarray | None) -> None:
+    def _update_caps(self, ff: np.ndarray, c: np.ndarray, measured: np.ndarray | None, closed: bool) -> None:
         """Pin fingers at their first contact; drop a pin once the demonstration opens the finger.
 
         A pin drops when the demonstrated command falls more than twice the margin below the highest one it
-        gave since that contact (a release); no new pin while the demonstrated command is opening.
+        gave since that contact (a release). A new pin forms only while the grasp is held (``closed``) or the
+        demonstrated command is closing: an open hand that touches something stays open. (Pinned ``margin``
+        past where it touched, Hand Over's giving thumb, just opened, pressed on the cup it had let go and
+        dragged it out of the taking hand as it backed away.)
         """
         st, margin = self.state, self.config.contact_margin_units
         where = measured if measured is not None else st.last_units if st.last_units is not None else ff
@@ -252,8 +285,8 @@ class TactileRegulator:
         for finger, motor in enumerate(FINGER_MOTOR):
             if ff[motor] < st.peak_ff_units[motor] - 2.0 * margin:
                 st.cap_units[motor] = st.contact_units[motor] = st.peak_ff_units[motor] = np.nan
-            opening = prev_ff is not None and ff[motor] < prev_ff[motor]
-            if c[finger] and np.isnan(st.cap_units[motor]) and not opening:
+            closing = closed or prev_ff is None or ff[motor] > prev_ff[motor]
+            if c[finger] and np.isnan(st.cap_units[motor]) and closing:
                 st.contact_units[motor] = float(where[motor])
                 st.cap_units[motor] = min(1000.0, float(where[motor]) + margin)
                 st.peak_ff_units[motor] = ff[motor]

@@ -71,6 +71,17 @@ def test_a_closure_stops_where_each_finger_touches():
     assert [o.motors[2] for o in released] == [450, 700, 300]  # released once it opens 100 below its peak
 
 
+def test_an_open_hand_that_touches_something_stays_open():
+    """After a release (not closed, the demonstration no longer closing), a new contact pins nothing: a finger
+    pinned there would press ``contact_margin_units`` past where it touched."""
+    reg = TactileRegulator(TactileConfig(contact_margin_units=50.0))
+    touching = TactileReading(np.array([2.0, 2.0, 0.0, 0.0, 0.0]), np.zeros((5, 2)), np.zeros(5))
+    for ff, reading in ((300.0, TactileReading.zero()), (0.0, TactileReading.zero()), (0.0, touching), (0.0, touching)):
+        out = reg.step(np.full(6, ff), reading, closed=False, dt=0.02, measured=np.full(6, 120.0))
+    assert out.motors.tolist() == [0] * 6
+    closing = reg.step(np.full(6, 200.0), touching, closed=False, dt=0.02, measured=np.full(6, 120.0))
+    assert closing.motors[[0, 2]].tolist() == [170, 170]  # closing again, it stops where it touches
+
 def test_fingers_without_contact_close_until_they_touch():
     reg = TactileRegulator(TactileConfig(seek_units_per_s=800.0))
     out = reg.step(np.full(6, 300.0), TactileReading.zero(), closed=True, dt=0.02)
@@ -110,3 +121,38 @@ def test_a_finger_squeezes_at_the_closing_gain_and_yields_at_the_slower_opening_
         outs = [reg.step(np.full(6, 700.0), reading, closed=True, dt=0.02, measured=measured) for _ in range(10)]
         assert outs[-1].engaged and outs[-1].motors[2] == round(expected)
         assert outs[-1].motors[[0, 3, 4, 5]].tolist() == [450] * 4  # at their target: held at their contact stop
+
+
+@pytest.mark.parametrize(
+    ("forces_n", "gripped"),
+    [
+        ((8.0, 8.0, 8.0, 0.0, 0.0), True),  # two fingers and the thumb at the target
+        ((8.0, 12.0, 7.2, 0.0, 0.0), True),  # over the target, or under it within the tolerance
+        ((19.0, 11.0, 5.0, 5.0, 0.0), False),  # a touching finger 3 N under: not yet gripped
+        ((8.0, 0.1, 0.0, 0.0, 0.0), False),  # one contact: not a stable grasp
+    ],
+)
+def test_a_grasp_counts_as_gripped_once_no_touching_finger_presses_under_its_target(forces_n, gripped):
+    """Gripped = engaged and every contact within ``grip_tolerance_n`` of f* from below (f* = f_max here)."""
+    cfg = TactileConfig(min_contacts=2, f_min=8.0, f_max=8.0, grip_tolerance_n=1.0)
+    reg = TactileRegulator(cfg)
+    reading = TactileReading(np.array(forces_n), np.zeros((5, 2)), np.full(5, 1e-4))
+    reg.step(np.full(6, 700.0), reading, closed=True, dt=0.02)
+    assert reg.state.gripped is gripped
+    reg.step(np.full(6, 500.0), reading, closed=False, dt=0.02)
+    assert reg.state.gripped is False  # an opened hand forgets it
+
+
+@pytest.mark.parametrize(("aux_pushed_to", "fingers_close"), [(900.0, True), (880.0, True), (860.0, False)])
+def test_the_fingers_stop_closing_once_the_thumbs_rotation_is_pushed_back(aux_pushed_to, fingers_close):
+    """Under target, the fingers close while the thumb's rotation holds within ``thumb_give_units`` (30) of where
+    it stood when the grasp became stable (900); pushed back further, they hold."""
+    reg = TactileRegulator(TactileConfig(min_contacts=2, f_min=8.0, f_max=8.0, thumb_give_units=30.0))
+    under = TactileReading(np.array([8.0, 6.0, 6.0, 0.0, 0.0]), np.zeros((5, 2)), np.full(5, 1e-4))
+    measured = np.array([400.0, 900.0, 400.0, 400.0, 400.0, 400.0])
+    first = reg.step(np.full(6, 700.0), under, closed=True, dt=0.02, measured=measured)
+    assert reg.state.thumb_anchor_units == 900.0
+    measured[1] = aux_pushed_to
+    outs = [reg.step(np.full(6, 700.0), under, closed=True, dt=0.02, measured=measured) for _ in range(10)]
+    assert bool(outs[-1].motors[2] > first.motors[2]) is fingers_close
+    assert outs[-1].motors[2] >= first.motors[2]  # held, not opened, while under target

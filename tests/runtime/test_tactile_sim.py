@@ -51,12 +51,26 @@ def test_the_regulated_grip_settles_at_its_target_and_keeps_the_cup_still():
     """Over the last ``STILL_S`` every finger stays in contact at a steady force near f*, and the cup keeps still.
 
     The regulator's opening gain is the lower one: at 60 units/(N s) both ways the fingers limit-cycled between 0
-    and 25 N in Pour Water and walked its cup 65 deg round in a still hand (``runtime/tactile.py``).
+    and 25 N in Pour Water and walked its cup 65 deg round in a still hand (``runtime/tactile.py``). The fingers'
+    stop on a yielding thumb is off here: in this grasp the thumb's rotation gives 60 units (951 -> 888) as the
+    fingers reach f*, and the law's settling is what is checked.
     """
-    cfg = TactileConfig()
+    cfg = TactileConfig(thumb_give_units=np.inf)
     forces, turn_deg = _regulated_hold(cfg)
     last = forces[-round(STILL_S / CONTROL_DT_S):, FINGERS]
     assert last.min() > cfg.tau_n, last.min(axis=0)
     assert np.ptp(last, axis=0).max() < 1.5, np.ptp(last, axis=0)
     assert np.abs(np.median(last, axis=0) - cfg.f_max).max() < 2.0, np.median(last, axis=0)
+    assert turn_deg < 2.0
+
+
+def test_with_the_fingers_stopped_by_the_yielding_thumb_the_grip_still_holds_the_cup_still():
+    """The runner's regulator: the thumb's rotation is pushed back past ``thumb_give_units`` early in this grasp,
+    so the fingers stop short of f*; they stay in contact, steady, and the cup keeps still."""
+    cfg = TactileConfig()
+    forces, turn_deg = _regulated_hold(cfg)
+    last = forces[-round(STILL_S / CONTROL_DT_S):, FINGERS]
+    assert last.min() > cfg.tau_n, last.min(axis=0)
+    assert np.ptp(last, axis=0).max() < 1.5, np.ptp(last, axis=0)
+    assert np.median(last, axis=0).max() < cfg.f_max - 1.0  # stopped short: the thumb's limit, not f*
     assert turn_deg < 2.0

@@ -214,8 +214,23 @@ class SkillRunner:
         if not sides:
             return
         st = self.loop.state
-        motors = {s: self._feedforward.get(s, st.hands[s]) * OPEN_KEEP for s in sides}
+        motors = {s: self._feedforward.get(s, st.hands[s]) * (0.0 if self._giving(s) else OPEN_KEEP) for s in sides}
         self._move(dict(st.arm), motors, closed, OPEN_FINGERS_S, height_m)
+
+    def _giving(self, side: Side) -> bool:
+        """Whether ``side``'s empty hand is within ``TRANSIT_CLEARANCE_M`` of an object the other hand holds.
+
+        Such a hand (a hand-over's giving hand) turns its thumb out of opposition too as it opens: the opposed
+        thumb, 9.7 cm out of the palm beside the cup, stayed within 3 mm of it backing out and lifted it out of
+        the taking hand on the rise (Hand Over, layout 5). The taking hand's grip keeps the cup from the sweep.
+        """
+        held = {h[0] for s, h in self.attempt.in_hand.items() if s != side}
+        objects = {n: o for n, o in self._obstacle_poses().items() if n in held}
+        if not objects:
+            return False
+        T_ee = self.kin.forward(self.loop.state.arm[side], str(side))
+        aux = float(self.loop.state.hands.get(side, np.zeros(6))[1])
+        return hand_clearance(T_ee, objects, str(side), aux)[0] < TRANSIT_CLEARANCE_M
 
     def _use_robot_pregrasps(self, schedule: Schedule, k: int, attempt: AttemptState,
                              targets: dict[Side, np.ndarray], motors: dict[Side, np.ndarray]) -> None:
@@ -266,6 +281,7 @@ class SkillRunner:
             if side in attempt.in_hand or in_grasp(schedule, side, k):
                 continue
             aux = float(max(motors[side][1], self.loop.state.hands.get(side, np.zeros(6))[1]))
+            aux = 0.0 if self._giving(side) else aux
             if not any(schedule.closed_at(side, j) for j in range(k, len(schedule.knots))):
                 raised = self.vias.clear_of(side, targets[side], objects, aux)
                 if raised is not None:
@@ -348,14 +364,19 @@ class SkillRunner:
         return Decision(Verdict.SUCCESS, reason)
 
     def _settle_grasps(self, schedule: Schedule, k: int, closed: dict[Side, bool], height_m: float) -> None:
-        """After a demonstrated closure, hold still while the fingers close to contact (tactile on only)."""
+        """After a demonstrated closure, hold still until every touching finger presses at its target.
+
+        Tactile on only, at most ``grasp_settle_s`` (``TactileRegulator.state.gripped``). Waiting for two contacts
+        only, Hand Over's giving hand let go while the taking hand's middle and ring fingers pressed 5 N of their
+        8 N target (layout 8).
+        """
         closing = [s for s in schedule.sides if not closed.get(s) and schedule.hand_closed_after(s, k)]
         if not closing or not self.config.tactile:
             return
         now_closed = {**closed, **{s: True for s in closing}}
         for _ in range(int(round(self.config.grasp_settle_s / CONTROL_DT_S))):
             self._hold_regulated(now_closed, height_m, 1)
-            if all(self.regulators[s].state.engaged for s in closing):
+            if all(self.regulators[s].state.gripped for s in closing):
                 break
         self._hold_regulated(now_closed, height_m, int(round(0.2 / CONTROL_DT_S)))
 

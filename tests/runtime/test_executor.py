@@ -300,3 +300,20 @@ def test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_mo
         return n - start >= 5 and rows[n][1][1] == rows[start][1][1] and not np.allclose(rows[n + 10][0], rows[n][0])
 
     assert sum(in_place(n) for n in opened) == len(rises)
+
+
+def test_a_giving_hand_turns_its_thumb_out_of_opposition_as_it_opens_beside_the_held_cup():
+    """At the hand-over the right hand leaves beside the cup the left now holds: in its opening in place the
+    thumb's rotation goes to 0 with the fingers (the left hand's openings beside the tray and the cup it put
+    down keep it: ``test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_moves``)."""
+    task, log = get_task("hand_over"), EventLog()
+    backend = CommandRecorder(task.default_layout().poses, StartPose())
+    backend.connect()
+    executor = Executor(backend, OracleEstimator(backend.object_poses, EXACT), TargetSeekingPlanner(),
+                        AlwaysSucceeds(), RunConfig(navigate=False), log=log, obstacles=object_bounds(task))
+    executor.run([task_skill("hand_over")])
+    assert "right rises from beside cup, then passes over" in log.texts
+    hands = np.array([c.hand_motors[Side.RIGHT] for c in backend.sent if Side.RIGHT in c.hand_motors])
+    # fully open, the thumb's rotation at 0 too, within 0.5 s of a command with the thumb turned in
+    turned_out = [n for n in range(25, len(hands)) if not hands[n].any() and (hands[n - 25:n, 1] >= 500).any()]
+    assert turned_out, "the giving hand opened with its thumb's rotation held"

@@ -21,7 +21,7 @@ from praxis_cli.schema import Keyframe
 
 APPROACH_M = 0.10
 """Length of the straight approach along the palm normal before a grasp [m]: the opposed Revo2 thumb stands
-9.7 cm out of the palm, and it is turned at the pre-grasp (``manipulation._waypoints``)."""
+9.7 cm out of the palm, and it is turned at the pre-grasp (``waypoints.arm_hand_rows``)."""
 STEP_M = 0.01
 """Spacing of the IK samples along the approach [m]."""
 SAME_POSE_M = 0.015

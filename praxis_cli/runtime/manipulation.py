@@ -24,7 +24,6 @@ from praxis_cli.runtime.approach import (
     carry_poses,
     is_grasp_approach,
     joint_path,
-    straight_samples,
 )
 from praxis_cli.runtime.attempt import AttemptOutcome, AttemptState, holds_intact, step_start
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
@@ -40,6 +39,7 @@ from praxis_cli.runtime.tactile import TactileRegulator
 from praxis_cli.runtime.trajectory import JointLimits, plan_path
 from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier, VerifierQuery
 from praxis_cli.runtime.vias import TRANSIT_CLEARANCE_M, ViaPlanner
+from praxis_cli.runtime.waypoints import arm_hand_rows
 
 RELEASE_S = 0.6
 """Duration of the opening, and of the lift, of a hand released before a restart [s]."""
@@ -311,7 +311,7 @@ class SkillRunner:
         start = np.concatenate([st.arm[Side.LEFT], st.arm[Side.RIGHT], hands0[Side.LEFT], hands0[Side.RIGHT]])
         end_hands = {s: motors.get(s, hands0[s]) for s in Side}
         end = np.concatenate([targets[Side.LEFT], targets[Side.RIGHT], end_hands[Side.LEFT], end_hands[Side.RIGHT]])
-        segment = plan_path(_waypoints(start, end, paths or {}), self.limits, min_duration_s)
+        segment = plan_path(arm_hand_rows(start, end, paths or {}), self.limits, min_duration_s)
         ticks = max(1, int(np.ceil(segment.duration_s / CONTROL_DT_S)))
         base = BaseCommand(0.0, 0.0, 0.0, height_m)
         for n in range(1, ticks + 1):
@@ -412,25 +412,6 @@ class SkillRunner:
             expectations.append(Expectation(side, anchor.object, moving, T_ee_object, rest, up))
         ages = {n: estimate.age(n, obs.t_s) for n in estimate.poses}
         return VerifierQuery(obs.t_s, schedule.knots[k].step, k, tuple(expectations), T_ee, estimate.poses, ages)
-
-
-def _waypoints(start: np.ndarray, end: np.ndarray, paths: dict[Side, np.ndarray]) -> np.ndarray:
-    """(m, 26) rows from ``start`` to ``end``, linear except the arms given a joint path (resampled to m rows).
-
-    The hand of an arm on a path is shaped by the pre-grasp (its command reaches ``end`` where a straight
-    approach would begin): an opposed Revo2 thumb turned at the object pushes it away. A carrying hand's path
-    gets the same schedule (its closed command barely changes; the regulator holds the fingers at contact).
-    """
-    m = max([2, *(len(p) for p in paths.values())])
-    rows = start + np.linspace(0.0, 1.0, m)[:, None] * (end - start)
-    for side, path in paths.items():
-        u = np.linspace(0.0, len(path) - 1.0, m)
-        cols = slice(0, 7) if side is Side.LEFT else slice(7, 14)
-        rows[:, cols] = np.array([np.interp(u, np.arange(len(path)), path[:, j]) for j in range(7)]).T
-        u_pre = max(1.0, len(path) - 1.0 - straight_samples())
-        hand = slice(14, 20) if side is Side.LEFT else slice(20, 26)
-        rows[:, hand] = start[hand] + np.minimum(1.0, u / u_pre)[:, None] * (end[hand] - start[hand])
-    return rows
 
 
 __all__ = ["SkillRunner"]

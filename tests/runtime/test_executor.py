@@ -279,18 +279,25 @@ class CommandRecorder(GraspingFake):
         return sent
 
 
-def test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_moves():
-    """Hand Over's left hand rises from beside the tray (its first move) and from the cup it put down: each time
-    its fingers first go to 0 with the thumb's rotation held and the arm still, then the arm moves."""
+@pytest.fixture(scope="module")
+def recorded_hand_over():
+    """The scripted Hand Over on the fake backend at the default layout: (commands sent, logged event texts)."""
     task, log = get_task("hand_over"), EventLog()
     backend = CommandRecorder(task.default_layout().poses, StartPose())
     backend.connect()
     executor = Executor(backend, OracleEstimator(backend.object_poses, EXACT), TargetSeekingPlanner(),
                         AlwaysSucceeds(), RunConfig(navigate=False), log=log, obstacles=object_bounds(task))
     executor.run([task_skill("hand_over")])
-    rises = [t for t in log.texts if t.startswith("left rises from beside")]
+    return backend.sent, log.texts
+
+
+def test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_moves(recorded_hand_over):
+    """Hand Over's left hand rises from beside the tray (its first move) and from the cup it put down: each time
+    its fingers first go to 0 with the thumb's rotation held and the arm still, then the arm moves."""
+    sent, texts = recorded_hand_over
+    rises = [t for t in texts if t.startswith("left rises from beside")]
     assert len(rises) == 2
-    rows = [(c.arm_q[Side.LEFT], c.hand_motors[Side.LEFT]) for c in backend.sent
+    rows = [(c.arm_q[Side.LEFT], c.hand_motors[Side.LEFT]) for c in sent
             if Side.LEFT in c.arm_q and Side.LEFT in c.hand_motors]
     fingers = [0, 2, 3, 4, 5]
     opened = [n for n in range(1, len(rows) - 10) if rows[n - 1][1][fingers].any() and not rows[n][1][fingers].any()]
@@ -302,18 +309,13 @@ def test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_mo
     assert sum(in_place(n) for n in opened) == len(rises)
 
 
-def test_a_giving_hand_turns_its_thumb_out_of_opposition_as_it_opens_beside_the_held_cup():
+def test_a_giving_hand_turns_its_thumb_out_of_opposition_as_it_opens_beside_the_held_cup(recorded_hand_over):
     """At the hand-over the right hand leaves beside the cup the left now holds: in its opening in place the
     thumb's rotation goes to 0 with the fingers (the left hand's openings beside the tray and the cup it put
     down keep it: ``test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_moves``)."""
-    task, log = get_task("hand_over"), EventLog()
-    backend = CommandRecorder(task.default_layout().poses, StartPose())
-    backend.connect()
-    executor = Executor(backend, OracleEstimator(backend.object_poses, EXACT), TargetSeekingPlanner(),
-                        AlwaysSucceeds(), RunConfig(navigate=False), log=log, obstacles=object_bounds(task))
-    executor.run([task_skill("hand_over")])
-    assert "right rises from beside cup, then passes over" in log.texts
-    hands = np.array([c.hand_motors[Side.RIGHT] for c in backend.sent if Side.RIGHT in c.hand_motors])
+    sent, texts = recorded_hand_over
+    assert "right rises from beside cup, then passes over" in texts
+    hands = np.array([c.hand_motors[Side.RIGHT] for c in sent if Side.RIGHT in c.hand_motors])
     # fully open, the thumb's rotation at 0 too, within 0.5 s of a command with the thumb turned in
     turned_out = [n for n in range(25, len(hands)) if not hands[n].any() and (hands[n - 25:n, 1] >= 500).any()]
     assert turned_out, "the giving hand opened with its thumb's rotation held"

@@ -221,8 +221,9 @@ class SkillRunner:
         """Whether ``side``'s empty hand is within ``TRANSIT_CLEARANCE_M`` of an object the other hand holds.
 
         Such a hand (a hand-over's giving hand) turns its thumb out of opposition too as it opens: the opposed
-        thumb, 9.7 cm out of the palm beside the cup, stayed within 3 mm of it backing out and lifted it out of
-        the taking hand on the rise (Hand Over, layout 5). The taking hand's grip keeps the cup from the sweep.
+        thumb, 9.7 cm out of the palm beside the cup, stayed within 3 mm of it backing out and pressed on it at
+        2-13 N on the rise as the cup tilted out of the taking hand (Hand Over, layout 5). The taking hand's
+        grip keeps the cup from the sweep.
         """
         held = {h[0] for s, h in self.attempt.in_hand.items() if s != side}
         objects = {n: o for n, o in self._obstacle_poses().items() if n in held}

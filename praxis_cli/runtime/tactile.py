@@ -275,8 +275,8 @@ class TactileRegulator:
         A pin drops when the demonstrated command falls more than twice the margin below the highest one it
         gave since that contact (a release). A new pin forms only while the grasp is held (``closed``) or the
         demonstrated command is closing: an open hand that touches something stays open. (Pinned ``margin``
-        past where it touched, Hand Over's giving thumb, just opened, pressed on the cup it had let go and
-        dragged it out of the taking hand as it backed away.)
+        past where it touched, Hand Over's giving thumb, just opened, pressed on the cup it had let go at
+        3-6 N as the hand backed away.)
         """
         st, margin = self.state, self.config.contact_margin_units
         where = measured if measured is not None else st.last_units if st.last_units is not None else ff

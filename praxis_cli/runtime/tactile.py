@@ -242,6 +242,8 @@ class TactileRegulator:
         targets = finger_targets(f_star, reading.tangential_force_n, c_cfg)
         error = np.where(c, targets - reading.normal_force_n, 0.0)
         st.gripped = bool(np.all(error <= c_cfg.grip_tolerance_n))
+        if measured is not None and st.thumb_anchor_units is None:
+            st.thumb_anchor_units = float(measured[1])
         if self._thumb_gives(measured):
             error = np.minimum(error, 0.0)
         error = np.where(CLOSE_ONLY, np.maximum(error, 0.0), error)
@@ -253,13 +255,9 @@ class TactileRegulator:
         return self._output(ff, True, c, f_star, targets)
 
     def _thumb_gives(self, measured: np.ndarray | None) -> bool:
-        """Whether the thumb's rotation has been pushed back past ``thumb_give_units`` (anchored on first call)."""
-        if measured is None:
-            return False
-        st, aux = self.state, float(measured[1])
-        if st.thumb_anchor_units is None:
-            st.thumb_anchor_units = aux
-        return aux < st.thumb_anchor_units - self.config.thumb_give_units
+        """Whether the measured thumb rotation is more than ``thumb_give_units`` behind its anchor."""
+        anchor = self.state.thumb_anchor_units
+        return measured is not None and anchor is not None and measured[1] < anchor - self.config.thumb_give_units
 
     def _output(self, ff: np.ndarray, engaged: bool, c: np.ndarray, f_star: float,
                 targets: np.ndarray) -> TactileOutput:

@@ -82,6 +82,7 @@ def test_an_open_hand_that_touches_something_stays_open():
     closing = reg.step(np.full(6, 200.0), touching, closed=False, dt=0.02, measured=np.full(6, 120.0))
     assert closing.motors[[0, 2]].tolist() == [170, 170]  # closing again, it stops where it touches
 
+
 def test_fingers_without_contact_close_until_they_touch():
     reg = TactileRegulator(TactileConfig(seek_units_per_s=800.0))
     out = reg.step(np.full(6, 300.0), TactileReading.zero(), closed=True, dt=0.02)

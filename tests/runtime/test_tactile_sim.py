@@ -47,6 +47,19 @@ def _regulated_hold(config: TactileConfig) -> tuple[np.ndarray, float]:
         return np.array(forces), float(np.rad2deg(np.linalg.norm(turn.log())))
 
 
+def _steady_and_still(config: TactileConfig) -> np.ndarray:
+    """Regulate the hold; assert every finger stays in contact, steady within 1.5 N, and the cup turns < 2 deg.
+
+    Returns the checked fingers' normal forces over the last ``STILL_S`` (T, 3) [N].
+    """
+    forces, turn_deg = _regulated_hold(config)
+    last = forces[-round(STILL_S / CONTROL_DT_S):, FINGERS]
+    assert last.min() > config.tau_n, last.min(axis=0)
+    assert np.ptp(last, axis=0).max() < 1.5, np.ptp(last, axis=0)
+    assert turn_deg < 2.0, turn_deg
+    return last
+
+
 def test_the_regulated_grip_settles_at_its_target_and_keeps_the_cup_still():
     """Over the last ``STILL_S`` every finger stays in contact at a steady force near f*, and the cup keeps still.
 
@@ -56,21 +69,13 @@ def test_the_regulated_grip_settles_at_its_target_and_keeps_the_cup_still():
     fingers reach f*, and the law's settling is what is checked.
     """
     cfg = TactileConfig(thumb_give_units=np.inf)
-    forces, turn_deg = _regulated_hold(cfg)
-    last = forces[-round(STILL_S / CONTROL_DT_S):, FINGERS]
-    assert last.min() > cfg.tau_n, last.min(axis=0)
-    assert np.ptp(last, axis=0).max() < 1.5, np.ptp(last, axis=0)
+    last = _steady_and_still(cfg)
     assert np.abs(np.median(last, axis=0) - cfg.f_max).max() < 2.0, np.median(last, axis=0)
-    assert turn_deg < 2.0
 
 
 def test_with_the_fingers_stopped_by_the_yielding_thumb_the_grip_still_holds_the_cup_still():
     """The runner's regulator: the thumb's rotation is pushed back past ``thumb_give_units`` early in this grasp,
     so the fingers stop short of f*; they stay in contact, steady, and the cup keeps still."""
     cfg = TactileConfig()
-    forces, turn_deg = _regulated_hold(cfg)
-    last = forces[-round(STILL_S / CONTROL_DT_S):, FINGERS]
-    assert last.min() > cfg.tau_n, last.min(axis=0)
-    assert np.ptp(last, axis=0).max() < 1.5, np.ptp(last, axis=0)
+    last = _steady_and_still(cfg)
     assert np.median(last, axis=0).max() < cfg.f_max - 1.0  # stopped short: the thumb's limit, not f*
-    assert turn_deg < 2.0

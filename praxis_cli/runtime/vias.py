@@ -143,15 +143,17 @@ class ViaPlanner:
         joint-space segment up to its next keyframe turned the fingers 18 mm into it (Pour Water); so did every
         route that started with a joint-space rise.
 
-        Where no exit keeps ``need[1]`` on its later legs, the one that keeps most is taken if that is clear of
-        every object and beats ``direct`` [m], the clearance of the straight joint-space segment: Hand Over's
-        left, still 26 mm inside the cup it had put on the tray, went straight through it (-30 mm) because the
-        descent to its raised waiting pose, 30 mm clear, kept only 22-28 mm on every exit (layout 5). (Taken with
-        legs 12 mm inside the tray, against -13 mm straight, an exit knocked the cup 348 mm.)
+        Where no exit keeps ``need[1]`` on its later legs, the one that keeps most is taken if that is at most
+        ``RISE_SLACK_M`` inside every object and beats ``direct`` [m], the clearance of the straight joint-space
+        segment: Hand Over's left, still 26 mm inside the cup it had put on the tray, went straight through it
+        (-30 mm) because the descent to its raised waiting pose, 30 mm clear, kept only 22-28 mm on every exit
+        (layout 5); the giving right hand, whose one exit (straight up) kept legs 2 mm inside the cup against
+        8 mm straight, went straight and dragged the cup out of the left hand (layout 11). (Taken with legs
+        12 mm inside the tray, against -13 mm straight, an exit knocked the cup 348 mm.)
         """
         T0 = self.kin.forward(q0, str(side))
         overs = [self.above(side, q1, lift) for lift in TRANSIT_LIFTS_M]
-        best, most = None, max(direct, 0.0)
+        best, most = None, max(direct, -RISE_SLACK_M)
         for back in _withdrawals(T0):
             for qv in overs:
                 path = None if qv is None else self._exit_path(side, q0, T0, back, qv)

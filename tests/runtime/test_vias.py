@@ -138,14 +138,16 @@ def test_a_palm_facing_down_rises_without_withdrawal():
 
 
 def test_an_exit_that_cannot_keep_the_clearance_is_taken_only_if_it_beats_the_straight_move(monkeypatch):
-    """No exit's later legs keep the transit clearance: the best is taken if it is clear of the objects and keeps
-    more than the straight joint-space segment does, else the hand goes straight (no route)."""
+    """No exit's later legs keep the transit clearance: the best is taken if it is at most ``RISE_SLACK_M`` inside
+    the objects and keeps more than the straight joint-space segment does, else the hand goes straight (no
+    route)."""
     kin = ArmKinematics()
     planner = ViaPlanner(kin, IKOptions())
     q_now, q_target, cup = _wrap_scene(kin)
     for direct in (0.01, -0.02):  # the straight segment's clearance [m]
         monkeypatch.setattr(vias, "segment_clearance", lambda *args, direct=direct, **kw: (direct, "cup"))
-        for legs, taken in ((max(direct, 0.0) + 0.005, True), (direct - 0.005, False), (-0.01, False)):
+        for legs, taken in ((max(direct, -RISE_SLACK_M) + 0.002, True), (direct - 0.005, False),
+                            (-RISE_SLACK_M - 0.003, False)):
             monkeypatch.setattr(planner, "_route_clearance", lambda *args, legs=legs: legs)
             route = planner.transit(Side.LEFT, q_now, q_target, cup, 0.0)[0]
             assert (route is not None and route[0].ndim == 2) == taken, (direct, legs)

@@ -63,6 +63,27 @@ def hand_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBound
     return best, name
 
 
+def thumb_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBounds]], side: str,
+                    thumb_aux_units: float) -> float:
+    """Least distance [m] of the padded straight thumb alone, turned to ``thumb_aux_units``, from ``objects``."""
+    thumb = thumb_points(side, thumb_aux_units)
+    return min((float(outside_distance((T_o.inverse() @ T_robot_ee) @ thumb, bounds).min()) - HAND_POINT_RADIUS_M
+                for T_o, bounds in objects.values()), default=np.inf)
+
+
+def thumb_sweep_dip(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBounds]], side: str,
+                    aux_from_units: float, aux_to_units: float, samples: int = 8) -> float:
+    """How much nearer [m] to ``objects`` the thumb comes turning from ``aux_from_units`` to ``aux_to_units``.
+
+    0 where the turn never brings it nearer than it starts. ThumbAux turns the thumb about the fingers' axis,
+    from out of the palm (1000) to beside it (0): a cup lying across the palm is in that sweep.
+    """
+    start = thumb_clearance(T_robot_ee, objects, side, aux_from_units)
+    sweep = min(thumb_clearance(T_robot_ee, objects, side, a)
+                for a in np.linspace(aux_from_units, aux_to_units, samples + 1)[1:])
+    return max(0.0, start - sweep)
+
+
 PALM_CENTRE_EE = np.array([0.045, 0.0, 0.0])
 """The palm centre in ``{side}_ee`` [m] (4.5 cm along the fingers)."""
 
@@ -87,4 +108,5 @@ def segment_clearance(kin: ArmKinematics, side: str, q_from: np.ndarray, q_to: n
 
 
 __all__ = ["HAND_POINTS_EE", "HAND_POINT_RADIUS_M", "PALM_CENTRE_EE", "ObjectBounds", "geom_extremes",
-           "hand_clearance", "object_bounds", "palm_distance", "segment_clearance", "thumb_points"]
+           "hand_clearance", "object_bounds", "palm_distance", "segment_clearance", "thumb_clearance",
+           "thumb_points", "thumb_sweep_dip"]

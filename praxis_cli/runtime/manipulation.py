@@ -28,16 +28,17 @@ from praxis_cli.runtime.approach import (
 from praxis_cli.runtime.attempt import AttemptOutcome, AttemptState, holds_intact, step_start
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
 from praxis_cli.runtime.config import RunConfig
+from praxis_cli.runtime.expectations import knot_expectations
 from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, releasing
 from praxis_cli.runtime.grounding import KeyframeTargets
 from praxis_cli.runtime.holds import HoldTracker
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
 from praxis_cli.runtime.loop import ControlLoop, arm_q
-from praxis_cli.runtime.regrounding import relative_pose
 from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule
 from praxis_cli.runtime.tactile import TactileRegulator
+from praxis_cli.runtime.thumb import beside, thumb_blocked
 from praxis_cli.runtime.trajectory import JointLimits, plan_path
-from praxis_cli.runtime.verifier import Decision, Expectation, Verdict, Verifier, VerifierQuery
+from praxis_cli.runtime.verifier import Decision, Verdict, Verifier, VerifierQuery
 from praxis_cli.runtime.vias import TRANSIT_CLEARANCE_M, ViaPlanner
 from praxis_cli.runtime.waypoints import arm_hand_rows
 
@@ -122,7 +123,7 @@ class SkillRunner:
             if targets is None:
                 return AttemptOutcome(k, k, why, abort=why.startswith("stale"))
             motors = {s: grasp_feedforward(schedule.motors(s, k), in_grasp(schedule, s, k),
-                                           self._hold_thumb_if_releasing(schedule, s, k), schedule.closed_at(s, k))
+                                           self._hold_thumb(schedule, s, k), schedule.closed_at(s, k))
                       for s in schedule.sides}
             self._use_robot_pregrasps(schedule, k, attempt, targets, motors)
             closed = {s: k > 0 and schedule.hand_closed_after(s, k - 1) for s in schedule.sides}
@@ -214,24 +215,27 @@ class SkillRunner:
         if not sides:
             return
         st = self.loop.state
-        motors = {s: self._feedforward.get(s, st.hands[s]) * (0.0 if self._giving(s) else OPEN_KEEP) for s in sides}
+        keep = {s: 0.0 if self._turns_thumb_out(s) else OPEN_KEEP for s in sides}
+        motors = {s: self._feedforward.get(s, st.hands[s]) * keep[s] for s in sides}
         self._move(dict(st.arm), motors, closed, OPEN_FINGERS_S, height_m)
 
-    def _giving(self, side: Side) -> bool:
-        """Whether ``side``'s empty hand is within ``TRANSIT_CLEARANCE_M`` of an object the other hand holds.
+    def _turns_thumb_out(self, side: Side) -> bool:
+        """Whether ``side``'s empty hand, giving, turns its thumb out of opposition as it opens.
 
-        Such a hand (a hand-over's giving hand) turns its thumb out of opposition too as it opens: the opposed
-        thumb, 9.7 cm out of the palm beside the cup, stayed within 3 mm of it backing out and pressed on it at
-        2-13 N on the rise as the cup tilted out of the taking hand (Hand Over, layout 5). The taking hand's
-        grip keeps the cup from the sweep.
+        Giving: within ``TRANSIT_CLEARANCE_M`` of an object the other hand holds. The opposed thumb, 9.7 cm out
+        of the palm beside the cup, stayed within 3 mm of it backing out and pressed on it at 2-13 N on the
+        rise as the cup tilted out of the taking hand (Hand Over, layout 5). Not where the turn would sweep the
+        thumb into the cup (``thumb.thumb_blocked``).
         """
         held = {h[0] for s, h in self.attempt.in_hand.items() if s != side}
         objects = {n: o for n, o in self._obstacle_poses().items() if n in held}
-        if not objects:
-            return False
-        T_ee = self.kin.forward(self.loop.state.arm[side], str(side))
-        aux = float(self.loop.state.hands.get(side, np.zeros(6))[1])
-        return hand_clearance(T_ee, objects, str(side), aux)[0] < TRANSIT_CLEARANCE_M
+        T_ee, aux = self.kin.forward(self.loop.state.arm[side], str(side)), self._measured_aux(side)
+        given = beside(T_ee, objects, str(side), aux)
+        return bool(given) and not thumb_blocked(T_ee, given, str(side), aux, 0.0)
+
+    def _measured_aux(self, side: Side) -> float:
+        """The measured thumb rotation (ThumbAux) of ``side``'s hand [/1000]."""
+        return float(self.loop.obs.hand_motors.get(side, self.loop.state.hands[side])[1])
 
     def _use_robot_pregrasps(self, schedule: Schedule, k: int, attempt: AttemptState,
                              targets: dict[Side, np.ndarray], motors: dict[Side, np.ndarray]) -> None:
@@ -282,7 +286,7 @@ class SkillRunner:
             if side in attempt.in_hand or in_grasp(schedule, side, k):
                 continue
             aux = float(max(motors[side][1], self.loop.state.hands.get(side, np.zeros(6))[1]))
-            aux = 0.0 if self._giving(side) else aux
+            aux = 0.0 if self._turns_thumb_out(side) else aux
             if not any(schedule.closed_at(side, j) for j in range(k, len(schedule.knots))):
                 raised = self.vias.clear_of(side, targets[side], objects, aux)
                 if raised is not None:
@@ -321,15 +325,21 @@ class SkillRunner:
             ff = {Side.LEFT: v[14:20], Side.RIGHT: v[20:26]}
             self.loop.step(arms, self._hands(ff, closed), base)
 
-    def _hold_thumb_if_releasing(self, schedule: Schedule, side: Side, k: int) -> float | None:
-        """The measured thumb rotation of a hand that opens at knot ``k`` (``grasp_mapping.releasing``), else None.
+    def _hold_thumb(self, schedule: Schedule, side: Side, k: int) -> float | None:
+        """The measured thumb rotation where ``side``'s hand must hold it at knot ``k``, else None.
 
-        Also moves the hand's last feed-forward rotation there, so the move into the knot starts where the thumb
-        is, not at the last commanded rotation.
+        Held: a hand that opens at the knot (``grasp_mapping.releasing``), and an empty hand out of a grasp whose
+        demonstrated rotation would turn its thumb out into an object beside it (``thumb.thumb_blocked``). Also
+        moves the hand's last feed-forward rotation there, so the move into the knot starts where the thumb is,
+        not at the last commanded rotation.
         """
+        held = self._measured_aux(side)
         if not releasing(schedule, side, k):
-            return None
-        held = float(self.loop.obs.hand_motors.get(side, self.loop.state.hands[side])[1])
+            if side in self.attempt.in_hand or in_grasp(schedule, side, k) or schedule.closed_at(side, k):
+                return None
+            T_ee = self.kin.forward(self.loop.state.arm[side], str(side))
+            if not thumb_blocked(T_ee, self._obstacle_poses(), str(side), held, float(schedule.motors(side, k)[1])):
+                return None
         if side in self._feedforward:
             ff = self._feedforward[side].copy()
             ff[1] = held
@@ -391,28 +401,9 @@ class SkillRunner:
         obs = self.loop.obs
         T_ee = {s: self.kin.forward(arm_q(obs, s), str(s)) for s in Side}
         self.loop.log.ee(obs.t_s, T_ee)
-        expectations = []
-        for side, i in schedule.knots[k].keyframes.items():
-            kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
-            if anchor.object is None or kf.T_object_ee is None:
-                continue
-            T_demo_object = kf.object_poses.get(anchor.object)
-            T_ee_object = (relative_pose(T_demo_object.to_se3(), kf.T_robot_ee.to_se3()).inverse()
-                           if T_demo_object is not None else kf.T_object_ee.to_se3().inverse())
-            # A hand that has begun to open still holds what it carried: a compiled release opens over
-            # several keyframes, and its partly open one was checked through the person's grasp (46 mm off).
-            held = attempt.in_hand.get(side) or (attempt.releasing.get(side) if anchor.held else None)
-            holds_it = held is not None and held[0] == anchor.object
-            if holds_it:
-                T_ee_object = held[1]  # the grasp the robot achieved, not the human's
-            rest = attempt.grounded.get((side, anchor.anchor_index), estimate.poses.get(anchor.object))
-            moving = anchor.anchor_index != i
-            if rest is None or (moving and not (anchor.held or holds_it)):
-                continue  # carried by the other hand: nothing this arm can check
-            up = None if T_demo_object is None else T_demo_object.to_se3().rotation.as_matrix()[:, 2]
-            expectations.append(Expectation(side, anchor.object, moving, T_ee_object, rest, up))
         ages = {n: estimate.age(n, obs.t_s) for n in estimate.poses}
-        return VerifierQuery(obs.t_s, schedule.knots[k].step, k, tuple(expectations), T_ee, estimate.poses, ages)
+        return VerifierQuery(obs.t_s, schedule.knots[k].step, k, knot_expectations(schedule, k, attempt, estimate),
+                             T_ee, estimate.poses, ages)
 
 
 __all__ = ["SkillRunner"]

@@ -13,6 +13,8 @@ from praxis_cli.runtime.clearance import (
     object_bounds,
     palm_distance,
     segment_clearance,
+    thumb_clearance,
+    thumb_sweep_dip,
 )
 from praxis_cli.tasks import get_task
 
@@ -53,3 +55,21 @@ def test_palm_distance_is_zero_on_the_cylinder_and_grows_outside():
     away = SE3.from_translation((0.0, 0.0, 0.15)) @ palm_on_surface
     assert abs(palm_distance(away, T_object, bounds) - 0.05) < 1e-9  # 5 cm above the top
     assert palm_distance(SE3.from_translation((0.4 - PALM_CENTRE_EE[0], 0.0, 0.1)), T_object, bounds) < 0
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_turning_the_thumb_out_sweeps_it_into_an_object_in_its_way_but_not_into_one_behind_it(side):
+    """A bar along the fingers' axis between the opposed thumb and where it turns to (ThumbAux 1000 -> 0, the
+    thumb on +y of the left hand, -y of the right): the turn brings the thumb into it; mirrored behind the
+    thumb, the turn only takes it away; turning by nothing never dips."""
+    bar = ObjectBounds(0.02, 0.0, 0.1, True)
+    sign = 1.0 if side == "left" else -1.0
+
+    def objects(y: float) -> dict:  # the bar's axis (its z) along the EE's x
+        return {"bar": (SE3.from_rpy_xyz((0.0, np.pi / 2, 0.0), (0.0, sign * y, 0.07)), bar)}
+
+    in_way = thumb_sweep_dip(SE3.identity(), objects(0.07), side, 1000.0, 0.0)
+    start = thumb_clearance(SE3.identity(), objects(0.07), side, 1000.0)
+    assert start > 0.0 and in_way > start  # clear at the start, inside the bar on the way
+    assert thumb_sweep_dip(SE3.identity(), objects(-0.07), side, 1000.0, 0.0) == 0.0
+    assert thumb_sweep_dip(SE3.identity(), objects(0.07), side, 400.0, 400.0) == 0.0

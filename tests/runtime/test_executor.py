@@ -6,6 +6,7 @@ import pytest
 from praxis_cli.backends.fake import FakeBackend
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.perception.objects.oracle import OracleConfig, OracleEstimator
+from praxis_cli.runtime import thumb
 from praxis_cli.runtime.clearance import object_bounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.executor import Executor
@@ -279,8 +280,7 @@ class CommandRecorder(GraspingFake):
         return sent
 
 
-@pytest.fixture(scope="module")
-def recorded_hand_over():
+def _record_hand_over():
     """The scripted Hand Over on the fake backend at the default layout: (commands sent, logged event texts)."""
     task, log = get_task("hand_over"), EventLog()
     backend = CommandRecorder(task.default_layout().poses, StartPose())
@@ -289,6 +289,11 @@ def recorded_hand_over():
                         AlwaysSucceeds(), RunConfig(navigate=False), log=log, obstacles=object_bounds(task))
     executor.run([task_skill("hand_over")])
     return backend.sent, log.texts
+
+
+@pytest.fixture(scope="module")
+def recorded_hand_over():
+    return _record_hand_over()
 
 
 def test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_moves(recorded_hand_over):
@@ -309,13 +314,17 @@ def test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_mo
     assert sum(in_place(n) for n in opened) == len(rises)
 
 
-def test_a_giving_hand_turns_its_thumb_out_of_opposition_as_it_opens_beside_the_held_cup(recorded_hand_over):
+@pytest.mark.parametrize("dip_m, turned", [(0.0, True), (0.02, False)])
+def test_a_giving_hand_turns_its_thumb_out_as_it_opens_beside_the_held_cup_unless_that_sweeps_it_into_it(
+        monkeypatch, dip_m, turned):
     """At the hand-over the right hand leaves beside the cup the left now holds: in its opening in place the
-    thumb's rotation goes to 0 with the fingers (the left hand's openings beside the tray and the cup it put
-    down keep it: ``test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_moves``)."""
-    sent, texts = recorded_hand_over
+    thumb's rotation goes to 0 with the fingers where the turn keeps clear of the cup (``thumb_sweep_dip``),
+    and is held where it would sweep the thumb 2 cm into it (the left hand's openings beside the tray and the
+    cup it put down keep it: ``test_a_hand_leaving_beside_an_object_opens_its_fingers_in_place_before_it_moves``)."""
+    monkeypatch.setattr(thumb, "thumb_sweep_dip", lambda *args: dip_m)
+    sent, texts = _record_hand_over()
     assert "right rises from beside cup, then passes over" in texts
     hands = np.array([c.hand_motors[Side.RIGHT] for c in sent if Side.RIGHT in c.hand_motors])
     # fully open, the thumb's rotation at 0 too, within 0.5 s of a command with the thumb turned in
     turned_out = [n for n in range(25, len(hands)) if not hands[n].any() and (hands[n - 25:n, 1] >= 500).any()]
-    assert turned_out, "the giving hand opened with its thumb's rotation held"
+    assert bool(turned_out) == turned

@@ -1,0 +1,42 @@
+"""What the verifier checks at a knot: each arm's object, where it should be, from the schedule and the attempt."""
+
+from __future__ import annotations
+
+from praxis_cli.perception.objects.base import ObjectEstimate
+from praxis_cli.runtime.attempt import AttemptState
+from praxis_cli.runtime.regrounding import relative_pose
+from praxis_cli.runtime.schedule import Schedule
+from praxis_cli.runtime.verifier import Expectation
+
+
+def knot_expectations(schedule: Schedule, k: int, attempt: AttemptState,
+                      estimate: ObjectEstimate) -> tuple[Expectation, ...]:
+    """One ``Expectation`` per arm with a keyframe at knot ``k`` whose object it can check.
+
+    A held object is expected where the grasp the robot achieved puts it (not the person's); an object at rest
+    where it was grounded; an object the other hand carries is not this arm's to check.
+    """
+    out = []
+    for side, i in schedule.knots[k].keyframes.items():
+        kf, anchor = schedule.keyframes[side][i], schedule.anchors[side][i]
+        if anchor.object is None or kf.T_object_ee is None:
+            continue
+        T_demo_object = kf.object_poses.get(anchor.object)
+        T_ee_object = (relative_pose(T_demo_object.to_se3(), kf.T_robot_ee.to_se3()).inverse()
+                       if T_demo_object is not None else kf.T_object_ee.to_se3().inverse())
+        # A hand that has begun to open still holds what it carried: a compiled release opens over
+        # several keyframes, and its partly open one was checked through the person's grasp (46 mm off).
+        held = attempt.in_hand.get(side) or (attempt.releasing.get(side) if anchor.held else None)
+        holds_it = held is not None and held[0] == anchor.object
+        if holds_it:
+            T_ee_object = held[1]
+        rest = attempt.grounded.get((side, anchor.anchor_index), estimate.poses.get(anchor.object))
+        moving = anchor.anchor_index != i
+        if rest is None or (moving and not (anchor.held or holds_it)):
+            continue
+        up = None if T_demo_object is None else T_demo_object.to_se3().rotation.as_matrix()[:, 2]
+        out.append(Expectation(side, anchor.object, moving, T_ee_object, rest, up))
+    return tuple(out)
+
+
+__all__ = ["knot_expectations"]

@@ -67,7 +67,7 @@ class AttemptState:
         solved: Side -> keyframe index -> its IK solution (7,) [rad].
         waits: Side -> keyframe index -> the robot's pre-grasp (7,) [rad] that replaced that keyframe's target
             (``SkillRunner._use_robot_pregrasps``): the arm waits there until its approach (warm starts:
-            ``grounding._held_over``).
+            ``schedule.held_over``).
         in_hand: Side -> (object, measured ``T_ee_object``) of what that hand holds now (set after its closure).
         releasing: Side -> the last hold of a hand that opens on its way to the next knot: that knot's target
             keeps the object where the grasp holds it (the hand lets go in place, as demonstrated).
@@ -79,6 +79,9 @@ class AttemptState:
         knot_ee: Side -> EE target of the knot being planned (for objects the other hand carries).
         spins: (side, round object) -> the turn about the object's axis [rad] that side's keyframes on it are
             re-grounded with (``grounding.KeyframeTargets._spins``).
+        put_down_shifts: (side, held object, object it is put down on) -> how far (3,) [m], level, the hand
+            put the held object nearer the arm than demonstrated (``held_targets.put_down_offset``); its later
+            keyframes of that put-down keep the object there.
     """
 
     grounded: dict[tuple[Side, int], SE3] = field(default_factory=dict)
@@ -90,6 +93,7 @@ class AttemptState:
     released: dict[Side, Release] = field(default_factory=dict)
     knot_ee: dict[Side, SE3] = field(default_factory=dict)
     spins: dict[tuple[Side, str], float] = field(default_factory=dict)
+    put_down_shifts: dict[tuple[Side, str, str], np.ndarray] = field(default_factory=dict)
 
     def hold(self, side: Side) -> tuple[str, SE3] | None:
         """What ``side``'s hand holds, or is letting go of on the way to the next knot (else None)."""

@@ -26,20 +26,21 @@ from praxis_cli.runtime.held_targets import (
     carry_destination,
     held_fallbacks,
     implied_anchor,
+    put_down_key,
+    record_put_down,
     through_held_object,
+    tips,
     toward_destination,
 )
 from praxis_cli.runtime.loop import ControlLoop
-from praxis_cli.runtime.regrounding import Anchor, align_spin
-from praxis_cli.runtime.retreat import release_relative, retreats
+from praxis_cli.runtime.regrounding import align_spin
+from praxis_cli.runtime.retreat import AWAY_M, away_from, release_relative, released_from, retreats
 from praxis_cli.runtime.safety import stale
-from praxis_cli.runtime.schedule import Schedule, interpolate_targets
+from praxis_cli.runtime.schedule import Schedule, held_over, interpolate_targets, neighbours
 from praxis_cli.schema import Keyframe
 
 SPIN_TRIES_DEG = (15, -15, 30, -30, 45, -45, 60, -60, 90, -90)
 """Turns about a round object's axis tried for a keyframe out of reach at the demonstrated spin [deg]."""
-AWAY_M = 0.15
-"""An open hand farther than this from its reference object is waiting, not interacting with it [m]."""
 OCCLUDER_M = 0.2
 """A hand whose EE is this close to an object's last grounded pose may be what hides its marker [m]."""
 CLEAR_SEARCH_LIMIT = 8
@@ -85,7 +86,7 @@ class KeyframeTargets:
                 out[side] = start[side]
                 continue
             here = schedule.knots[k].keyframes.get(side)
-            needed = [here] if here is not None else _neighbours(schedule, side, k)
+            needed = [here] if here is not None else neighbours(schedule, side, k)
             for i in needed:
                 if i is None:
                     continue
@@ -106,7 +107,7 @@ class KeyframeTargets:
         if start is not None and start in attempt.solved[side]:
             attempt.solved[side][i] = attempt.solved[side][start]  # the hand opens where it began to
             return ""
-        waited = {j: q for j, q in attempt.waits[side].items() if _held_over(schedule, side, j)}
+        waited = {j: q for j, q in attempt.waits[side].items() if held_over(schedule, side, j)}
         warm = _previous(attempt.solved[side], i, waited)
         q0 = warm if warm is not None else self.loop.state.arm[side]
         if anchor.object is None or anchor.T_object_ee is None:
@@ -118,18 +119,38 @@ class KeyframeTargets:
                         f"({side} keyframe {i}, {kf.step})")
             options = self._options(schedule, side, i, attempt, T_object)
         chosen, tried = self._choose(options, side, q0)
-        released = _released_from(attempt, side, kf, anchor)
+        released = released_from(attempt, side, kf, anchor)
         if (chosen is None or not chosen.result.clear) and released is not None:
             chosen, tried = self._retreat(chosen, tried, kf, released, side, q0)
-        if chosen is not None:
+        upright = self._upright_near(chosen, options, tried, attempt.hold(side), side, i, kf.step)
+        if chosen is not None and upright is None:
             self._log_choice(chosen, side, i, kf.step, (side, anchor.object or ""), attempt)
-        result = chosen.result.ik if chosen is not None else self._near_reach(tried, side, i, kf.step)
+            held = attempt.hold(side)
+            record_put_down(attempt.put_down_shifts, put_down_key(side, held, anchor), options[0].T_robot_ee,
+                            chosen.option.T_robot_ee, held)
+        result = (upright if upright is not None else chosen.result.ik if chosen is not None
+                  else self._near_reach(tried, side, i, kf.step))
         if result is None:
             first = tried[0]
             return (f"{side} keyframe {i} ({kf.step}) unreachable: IK did not converge, "
                     f"{1000 * first.position_error_m:.0f} mm / {np.rad2deg(first.rotation_error_rad):.0f} deg off")
         attempt.solved[side][i] = np.array(result.q)
         return ""
+
+    def _upright_near(self, chosen: _Chosen | None, options: list[_Option], tried: list[IKResult],
+                      held: tuple[str, SE3] | None, side: Side, i: int, step: str) -> IKResult | None:
+        """Where ``chosen`` tips the held object, the nearest upright target tried before it, else None.
+
+        Tips: ``held_targets.tips``; nearest: within the reach slack (``_near_reach``). The wrist's demonstrated
+        path, the one target that converged, turned Hand Over's cup 87 deg in the hand (layout 16); the cup
+        turned 45 deg about its axis was 8 mm out of reach.
+        """
+        j = next((j for j, o in enumerate(options) if chosen is not None and o is chosen.option), None)
+        if j is None or held is None or not tips(options[0].T_robot_ee, chosen.option.T_robot_ee, held[1]):
+            return None
+        upright = [r for o, r in zip(options[:j], tried[:j], strict=True)
+                   if not tips(options[0].T_robot_ee, o.T_robot_ee, held[1])]
+        return self._near_reach(upright, side, i, step)
 
     def _retreat(self, chosen: _Chosen | None, tried: list[IKResult], kf: Keyframe, released: Release, side: Side,
                  q0: np.ndarray) -> tuple[_Chosen | None, list[IKResult]]:
@@ -188,19 +209,22 @@ class KeyframeTargets:
                                 None if bounds is None else (T_object, bounds))
         held = attempt.hold(side)
         T_centric = self._headed(schedule, side, i, held, through_held_object(kf, anchor, T_object, held, T_wrist))
+        shift = attempt.put_down_shifts.get(put_down_key(side, held, anchor))
+        if shift is not None:  # where an earlier keyframe of this put-down moved the object
+            T_centric = SE3.from_translation(shift) @ T_centric
         candidates = [(T_centric, "")]
-        released = _released_from(attempt, side, kf, anchor)
+        released = released_from(attempt, side, kf, anchor)
         if released is not None:
             candidates[:0] = [(release_relative(kf, released), ""),
                               (retreats(kf, released)[0], "a retreat straight away from the " + released.object)]
         if held is not None and T_centric is not T_wrist:
             held_bounds = self.obstacles.get(held[0])
             round_held = held_bounds is not None and held_bounds.round_about_z
-            put_down = anchor.object not in (None, held[0])
+            put_down = anchor.object not in (None, held[0]) and shift is None
             toward = self._toward_arm(side, (T_centric @ held[1]).translation) if put_down else None
             candidates += held_fallbacks(T_centric, held, T_wrist, round_held, toward)
         candidates.append((T_wrist, "" if T_centric is T_wrist else "the wrist's demonstrated path"))
-        if _away_from(anchor, held is None):
+        if away_from(anchor, held is None):
             candidates.append((kf.T_robot_ee.to_se3(), "the demonstrated waiting pose"))
         return _distinct(candidates)
 
@@ -348,21 +372,6 @@ class KeyframeTargets:
         return align_spin(T_robot_object, demo.to_se3())
 
 
-def _released_from(attempt: AttemptState, side: Side, kf: Keyframe, anchor: Anchor) -> Release | None:
-    """Where ``side``'s empty hand let go of keyframe ``kf``'s object in its step, if ``kf`` is near it, else None."""
-    released = attempt.released.get(side)
-    if (attempt.hold(side) is None and released is not None and released.object == anchor.object
-            and released.step == kf.step and not _away_from(anchor, True)):
-        return released
-    return None
-
-
-def _away_from(anchor: Anchor, empty_hand: bool) -> bool:
-    """Whether a keyframe is a waiting pose: an empty hand more than ``AWAY_M`` from its reference object."""
-    return (empty_hand and not anchor.carried and anchor.T_object_ee is not None
-            and float(np.linalg.norm(anchor.T_object_ee.translation)) > AWAY_M)
-
-
 def _distinct(candidates: list[tuple[SE3, str]]) -> list[tuple[SE3, str]]:
     """``candidates`` without repeats of the same object (the held-object target is often the wrist target)."""
     out: list[tuple[SE3, str]] = []
@@ -370,29 +379,6 @@ def _distinct(candidates: list[tuple[SE3, str]]) -> list[tuple[SE3, str]]:
         if all(T is not other for other, _ in out):
             out.append((T, note))
     return out
-
-
-def _neighbours(schedule: Schedule, side: Side, k: int) -> list[int | None]:
-    """Indices of ``side``'s keyframes just before and just after knot ``k`` (None when absent)."""
-    t = schedule.knots[k].t_s
-    times = [kf.t_s for kf in schedule.keyframes[side]]
-    before = [i for i, tk in enumerate(times) if tk <= t]
-    after = [i for i, tk in enumerate(times) if tk > t]
-    return [before[-1] if before else None, after[0] if after else None]
-
-
-def _held_over(schedule: Schedule, side: Side, j: int) -> bool:
-    """Whether another arm's knot comes between ``side``'s keyframe ``j`` and its next: the arm waits over it.
-
-    Where it does, the approach from a robot pre-grasp (``AttemptState.waits``) starts its IK from the wait,
-    where the arm is; without one, from keyframe ``j``'s own solution, so the scripted skills' targets are as
-    before the waits (stored as the solution, the wait moved them and scripted Hand Over went 31 -> 29 of 33).
-    """
-    kfs = schedule.keyframes[side]
-    if j + 1 >= len(kfs):
-        return False
-    t0, t1 = kfs[j].t_s, kfs[j + 1].t_s
-    return any(t0 < knot.t_s < t1 and side not in knot.keyframes for knot in schedule.knots)
 
 
 def _previous(solved: dict[int, np.ndarray], i: int, waited: dict[int, np.ndarray] | None = None) -> np.ndarray | None:

@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from praxis_cli.geometry import SE3, interpolate
+from praxis_cli.geometry import SE3, Side, interpolate
+from praxis_cli.runtime.attempt import HOLD_TILT_RAD
 from praxis_cli.runtime.regrounding import Anchor, closed_flags
 from praxis_cli.schema import Keyframe
 
@@ -20,9 +21,12 @@ HELD_SPINS_DEG = (15, -15, 30, -30, 45, -45)
 """Turns about a held round object's axis tried when the object-centric target is out of reach [deg]."""
 HELD_TILT_SHARES = (0.25, 0.5)
 """Shares of the way from the object-centric wrist rotation to the wrist path's tried after those."""
-PUT_DOWN_SHIFTS_M = (0.02, 0.04)
+PUT_DOWN_SHIFTS_M = (0.02, 0.04, 0.06)
 """How much nearer the arm an object put down on another may stand, upright, before it is tilted [m] (the
-Hand Over cup on its 26 x 20 cm tray)."""
+Hand Over cup on its 26 x 20 cm tray; 4 cm left it 25-31 mm out of reach at layout 7)."""
+UPRIGHT_RAD = np.deg2rad(1.0)
+"""How far a put-down target may turn the held object's axis and still stand it as upright [rad]."""
+
 
 def implied_anchor(T_carried: SE3, keyframes: list[Keyframe], name: str, anchor_index: int, i: int) -> SE3:
     """The anchoring pose of ``name`` for keyframe ``i`` implied by its pose ``T_carried`` at keyframe ``i``.
@@ -92,6 +96,50 @@ def held_fallbacks(T_centric: SE3, held: tuple[str, SE3], T_wrist: SE3, round_he
     return out
 
 
+def held_tilt(T_first: SE3, T_chosen: SE3, T_ee_held: SE3) -> float:
+    """Angle [rad] between the held object's axis (its z) under the EE targets ``T_chosen`` and ``T_first``."""
+    z_chosen, z_first = ((T @ T_ee_held).rotation.as_matrix()[:, 2] for T in (T_chosen, T_first))
+    return float(np.arccos(np.clip(z_chosen @ z_first, -1.0, 1.0)))
+
+
+def tips(T_first: SE3, T_chosen: SE3, T_ee_held: SE3) -> bool:
+    """Whether ``T_chosen`` turns the held object's axis more than ``HOLD_TILT_RAD`` from where ``T_first`` has it."""
+    return held_tilt(T_first, T_chosen, T_ee_held) > HOLD_TILT_RAD
+
+
+def put_down_offset(T_first: SE3, T_chosen: SE3, T_ee_held: SE3) -> np.ndarray | None:
+    """How far (3,) [m], level, the EE target ``T_chosen`` puts the held object from where ``T_first`` would.
+
+    None where it keeps the object's place (a turn about its axis, a tilt) or does not stand it as upright.
+    Tried afresh at each keyframe of a put-down, Hand Over's cup went down 4 cm nearer the arm at one and back
+    to its demonstrated place at the next, and pushed the tray 39 mm (layout 23).
+    """
+    if held_tilt(T_first, T_chosen, T_ee_held) > UPRIGHT_RAD:
+        return None
+    offset = (T_chosen @ T_ee_held).translation - (T_first @ T_ee_held).translation
+    offset[2] = 0.0
+    return offset if float(np.linalg.norm(offset)) > 1e-3 else None
+
+
+def record_put_down(shifts: dict, key: tuple[Side, str, str] | None, T_first: SE3, T_chosen: SE3,
+                    held: tuple[str, SE3] | None) -> None:
+    """Add to ``shifts[key]`` how far ``T_chosen`` puts the ``held`` object nearer the arm than ``T_first``.
+
+    ``shifts`` is ``AttemptState.put_down_shifts``, ``key`` from :func:`put_down_key` (None: not a put-down, no
+    change); the offset is :func:`put_down_offset`'s.
+    """
+    offset = None if key is None or held is None else put_down_offset(T_first, T_chosen, held[1])
+    if offset is not None:
+        shifts[key] = shifts.get(key, np.zeros(3)) + offset
+
+
+def put_down_key(side: Side, held: tuple[str, SE3] | None, anchor: Anchor) -> tuple[Side, str, str] | None:
+    """The key of ``attempt.put_down_shifts`` where ``side`` puts its held object down on another, else None."""
+    if held is None or anchor.object in (None, held[0]):
+        return None
+    return side, held[0], anchor.object
+
+
 def _turn(deg: float) -> SE3:
     return SE3.from_rpy_xyz((0.0, 0.0, np.deg2rad(deg)), (0.0, 0.0, 0.0))
 
@@ -135,5 +183,6 @@ def toward_destination(T_centric: SE3, held: tuple[str, SE3], kf: Keyframe, T_de
     return interpolate(T_centric @ T_ee_held, C_dest, share) @ T_ee_held.inverse()
 
 
-__all__ = ["HELD_SPINS_DEG", "HELD_TILT_SHARES", "PUT_DOWN_SHIFTS_M", "carry_destination", "held_fallbacks",
+__all__ = ["HELD_SPINS_DEG", "HELD_TILT_SHARES", "PUT_DOWN_SHIFTS_M", "UPRIGHT_RAD", "carry_destination",
+           "held_fallbacks", "held_tilt", "put_down_key", "put_down_offset", "record_put_down", "tips",
            "implied_anchor", "through_held_object", "toward_destination"]

@@ -10,9 +10,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from praxis_cli.geometry import SE3
-from praxis_cli.runtime.attempt import Release
+from praxis_cli.geometry import SE3, Side
+from praxis_cli.runtime.attempt import AttemptState, Release
+from praxis_cli.runtime.regrounding import Anchor
 from praxis_cli.schema import Keyframe
+
+AWAY_M = 0.15
+"""An open hand farther than this from its reference object is waiting, not interacting with it [m]."""
 
 
 def release_relative(kf: Keyframe, released: Release) -> SE3:
@@ -54,4 +58,19 @@ def retreats(kf: Keyframe, released: Release) -> list[SE3]:
     return out
 
 
-__all__ = ["release_relative", "retreats"]
+def released_from(attempt: AttemptState, side: Side, kf: Keyframe, anchor: Anchor) -> Release | None:
+    """Where ``side``'s empty hand let go of keyframe ``kf``'s object in its step, if ``kf`` is near it, else None."""
+    released = attempt.released.get(side)
+    if (attempt.hold(side) is None and released is not None and released.object == anchor.object
+            and released.step == kf.step and not away_from(anchor, True)):
+        return released
+    return None
+
+
+def away_from(anchor: Anchor, empty_hand: bool) -> bool:
+    """Whether a keyframe is a waiting pose: an empty hand more than ``AWAY_M`` from its reference object."""
+    return (empty_hand and not anchor.carried and anchor.T_object_ee is not None
+            and float(np.linalg.norm(anchor.T_object_ee.translation)) > AWAY_M)
+
+
+__all__ = ["AWAY_M", "away_from", "released_from", "release_relative", "retreats"]

@@ -136,4 +136,28 @@ def interpolate_targets(
     return np.asarray(known[-1][2], float)
 
 
-__all__ = ["CLOSED_SUM", "Knot", "OPENING_UNITS", "Schedule", "build_schedule", "interpolate_targets"]
+def neighbours(schedule: Schedule, side: Side, k: int) -> list[int | None]:
+    """Indices of ``side``'s keyframes just before and just after knot ``k`` (None when absent)."""
+    t = schedule.knots[k].t_s
+    times = [kf.t_s for kf in schedule.keyframes[side]]
+    before = [i for i, tk in enumerate(times) if tk <= t]
+    after = [i for i, tk in enumerate(times) if tk > t]
+    return [before[-1] if before else None, after[0] if after else None]
+
+
+def held_over(schedule: Schedule, side: Side, j: int) -> bool:
+    """Whether another arm's knot comes between ``side``'s keyframe ``j`` and its next: the arm waits over it.
+
+    Where it does, the approach from a robot pre-grasp (``AttemptState.waits``) starts its IK from the wait,
+    where the arm is; without one, from keyframe ``j``'s own solution, so the scripted skills' targets are as
+    before the waits (stored as the solution, the wait moved them and scripted Hand Over went 31 -> 29 of 33).
+    """
+    kfs = schedule.keyframes[side]
+    if j + 1 >= len(kfs):
+        return False
+    t0, t1 = kfs[j].t_s, kfs[j + 1].t_s
+    return any(t0 < knot.t_s < t1 and side not in knot.keyframes for knot in schedule.knots)
+
+
+__all__ = ["CLOSED_SUM", "Knot", "OPENING_UNITS", "Schedule", "build_schedule", "held_over", "interpolate_targets",
+           "neighbours"]

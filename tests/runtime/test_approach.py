@@ -218,8 +218,8 @@ def test_the_hand_enters_the_grasp_on_the_palm_normal_only_with_the_straight_app
 
 
 def test_only_an_empty_hand_far_from_its_reference_object_may_fall_back_to_its_demonstrated_pose():
-    from praxis_cli.runtime.grounding import _away_from
     from praxis_cli.runtime.regrounding import anchors
+    from praxis_cli.runtime.retreat import away_from as _away_from
 
     right = list(task_skill("hand_over").arms.right)
     a = anchors(right)

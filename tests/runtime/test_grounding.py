@@ -9,8 +9,14 @@ from praxis_cli.runtime.attempt import AttemptState
 from praxis_cli.runtime.branches import BranchResult
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
-from praxis_cli.runtime.grounding import CLEAR_SEARCH_LIMIT, SPIN_TRIES_DEG, KeyframeTargets, _Option
-from praxis_cli.runtime.held_targets import HELD_SPINS_DEG, HELD_TILT_SHARES, held_fallbacks
+from praxis_cli.runtime.grounding import CLEAR_SEARCH_LIMIT, SPIN_TRIES_DEG, KeyframeTargets, _Chosen, _Option
+from praxis_cli.runtime.held_targets import (
+    HELD_SPINS_DEG,
+    HELD_TILT_SHARES,
+    held_fallbacks,
+    put_down_key,
+    record_put_down,
+)
 from praxis_cli.runtime.schedule import build_schedule
 from tests.runtime.fakes import task_skill
 
@@ -199,3 +205,45 @@ def test_a_keyframe_after_a_wait_is_warm_started_from_where_the_arm_waited():
     waited = {2: np.full(7, 0.3)}  # held at the robot's pre-grasp over the other arm's knots
     assert np.array_equal(_previous(solved, 4, waited), waited[2])
     assert np.array_equal(_previous(solved, 6, waited), solved[5])
+
+
+def test_a_put_down_keeps_the_object_where_an_earlier_keyframe_of_it_moved_it():
+    """A target that put the held cup down nearer the arm is recorded; the put-down's later keyframes then start
+    from there and move it no further (Hand Over layout 23: back to the demonstrated place, the cup pushed the
+    tray 39 mm)."""
+    schedule = build_schedule(task_skill("hand_over"))
+    i = next(j for j, a in enumerate(schedule.anchors[Side.LEFT]) if a.object == "tray")
+    loop = _SeeingLoop(ObjectEstimate(10.0, {}, {}))
+    t = KeyframeTargets(loop, RunConfig(), _ArmFK(), {"cup": ObjectBounds(0.034, 0.0, 0.14, True)})  # type: ignore[arg-type]
+    held, T_tray = ("cup", SE3.from_translation((0.06, 0.0, 0.07))), SE3.from_translation((0.45, 0.15, 0.0))
+    fresh = AttemptState(in_hand={Side.LEFT: held})
+    plain = t._candidates(schedule, Side.LEFT, i, fresh, T_tray)
+    nearer = next(_Option(T, n, None) for T, n in plain if "nearer the arm" in n)
+    key = put_down_key(Side.LEFT, held, schedule.anchors[Side.LEFT][i])
+    record_put_down(fresh.put_down_shifts, key, plain[0][0], nearer.T_robot_ee, held)
+    shift = fresh.put_down_shifts[(Side.LEFT, "cup", "tray")]
+    assert 0.019 < np.linalg.norm(shift) < 0.021 and shift[2] == 0.0  # the first shift, 2 cm, level
+    kept = t._candidates(schedule, Side.LEFT, i, fresh, T_tray)
+    assert np.allclose(kept[0][0].translation, plain[0][0].translation + shift)
+    assert not any("nearer the arm" in n for _, n in kept)
+
+
+def test_a_target_that_tips_the_held_object_yields_to_an_upright_one_just_out_of_reach():
+    """The only target that converged turns the held cup's axis 60 deg: the upright one tried before it, 8 mm out
+    of reach, is taken instead; a 20 deg turn stands, and so does a tipping target with nothing upright near."""
+    t = KeyframeTargets(_Loop(), RunConfig(), None, {})  # type: ignore[arg-type]
+    held = ("cup", SE3.from_translation((0.06, 0.0, 0.07)))
+    base = SE3.from_translation((0.3, 0.1, 0.2))
+
+    def option(tilt_deg: float) -> _Option:
+        return _Option(base @ SE3.from_rpy_xyz((np.deg2rad(tilt_deg), 0.0, 0.0), (0.0, 0.0, 0.0)), "", None)
+
+    def chosen(o: _Option) -> _Chosen:
+        return _Chosen(o, BranchResult(IKResult(True, np.zeros(7), 0.0, 0.0, 10, 1), False, True))
+
+    upright, near = option(0.0), _ik(8.0, 0.3)
+    for tilt_deg, tried_first, taken in ((60.0, near, near), (20.0, near, None), (60.0, _ik(50.0, 0.3), None)):
+        tipping = option(tilt_deg)
+        c = chosen(tipping)
+        got = t._upright_near(c, [upright, tipping], [tried_first, c.result.ik], held, Side.LEFT, 18, "move to tray")
+        assert got is taken, tilt_deg

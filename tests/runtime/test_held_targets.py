@@ -12,6 +12,7 @@ from praxis_cli.runtime.held_targets import (
     PUT_DOWN_SHIFTS_M,
     carry_destination,
     held_fallbacks,
+    put_down_offset,
     toward_destination,
 )
 from praxis_cli.runtime.schedule import build_schedule
@@ -78,3 +79,20 @@ def test_a_put_down_stands_upright_nearer_the_arm_before_it_is_tilted(seed):
         assert np.allclose(placed.translation, goal.translation + shift * toward, atol=1e-9)
         assert np.allclose(placed.rotation.as_matrix()[:, 2], goal.rotation.as_matrix()[:, 2], atol=1e-9)
         assert "nearer the arm" in note
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_the_put_down_offset_is_the_level_move_of_the_object_and_none_for_a_turn_or_a_tilt(seed):
+    rng = np.random.default_rng(seed)
+    T_first, T_ee_held = _pose(rng), _pose(rng)
+    goal = T_first @ T_ee_held
+    level = np.array([*rng.uniform(-0.06, 0.06, size=2), 0.0])
+    moved = SE3.from_translation(level + (0.0, 0.0, rng.uniform(-0.02, 0.02))) @ goal
+    offset = put_down_offset(T_first, moved @ T_ee_held.inverse(), T_ee_held)
+    if np.linalg.norm(level) > 1e-3:
+        assert offset is not None and np.allclose(offset, level, atol=1e-9)
+    turned = goal @ SE3.from_rpy_xyz((0.0, 0.0, rng.uniform(-np.pi, np.pi)), (0.0, 0.0, 0.0))
+    assert put_down_offset(T_first, turned @ T_ee_held.inverse(), T_ee_held) is None  # same place, upright
+    tilted = SE3.from_translation(level) @ goal @ SE3.from_rpy_xyz((np.deg2rad(5.0), 0.0, 0.0), (0.0, 0.0, 0.0))
+    assert put_down_offset(T_first, tilted @ T_ee_held.inverse(), T_ee_held) is None  # not as upright

@@ -177,6 +177,11 @@ class SO3:
         """The geodesic angle [rad] between this rotation and ``other``."""
         return float(np.linalg.norm((self.inverse() @ other).log()))
 
+    def tilt_to(self, other: SO3) -> float:
+        """The angle [rad] between this rotation's z axis and ``other``'s: a tilt, blind to a spin about z."""
+        cos = self.matrix[:, 2] @ other.matrix[:, 2]
+        return float(np.arccos(np.clip(cos, -1.0, 1.0)))
+
     def __repr__(self) -> str:
         return f"SO3(wxyz={np.round(self.as_quat_wxyz(), 5).tolist()})"
 

@@ -134,8 +134,7 @@ def holds_intact(state: AttemptState, schedule: Schedule, knot: int, T_robot_ee:
         expected, now = T_robot_ee[side] @ held[1], estimate[held[0]]
         if float(np.linalg.norm(now.translation - expected.translation)) > HOLD_TOLERANCE_M:
             return False
-        z_expected, z_now = expected.rotation.as_matrix()[:, 2], now.rotation.as_matrix()[:, 2]
-        if float(np.arccos(np.clip(z_expected @ z_now, -1.0, 1.0))) > HOLD_TILT_RAD:
+        if expected.rotation.tilt_to(now.rotation) > HOLD_TILT_RAD:
             return False
     return True
 

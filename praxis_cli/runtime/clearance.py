@@ -53,10 +53,16 @@ def hand_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBound
 
     The straight thumb is turned to ``thumb_aux_units`` (ThumbAux command) on ``side``.
     """
-    hand = np.concatenate([HAND_POINTS_EE, thumb_points(side, thumb_aux_units)])
+    return _points_clearance(np.concatenate([HAND_POINTS_EE, thumb_points(side, thumb_aux_units)]), T_robot_ee,
+                             objects)
+
+
+def _points_clearance(points_ee: np.ndarray, T_robot_ee: SE3,
+                      objects: Mapping[str, tuple[SE3, ObjectBounds]]) -> tuple[float, str]:
+    """Least distance [m] of the padded ``points_ee`` (N, 3) at ``T_robot_ee`` from any object, and which object."""
     best, name = np.inf, ""
     for obj, (T_robot_object, bounds) in objects.items():
-        local = (T_robot_object.inverse() @ T_robot_ee) @ hand
+        local = (T_robot_object.inverse() @ T_robot_ee) @ points_ee
         d = float(outside_distance(local, bounds).min()) - HAND_POINT_RADIUS_M
         if d < best:
             best, name = d, obj
@@ -66,9 +72,7 @@ def hand_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBound
 def thumb_clearance(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBounds]], side: str,
                     thumb_aux_units: float) -> float:
     """Least distance [m] of the padded straight thumb alone, turned to ``thumb_aux_units``, from ``objects``."""
-    thumb = thumb_points(side, thumb_aux_units)
-    return min((float(outside_distance((T_o.inverse() @ T_robot_ee) @ thumb, bounds).min()) - HAND_POINT_RADIUS_M
-                for T_o, bounds in objects.values()), default=np.inf)
+    return _points_clearance(thumb_points(side, thumb_aux_units), T_robot_ee, objects)[0]
 
 
 def thumb_sweep_dip(T_robot_ee: SE3, objects: Mapping[str, tuple[SE3, ObjectBounds]], side: str,

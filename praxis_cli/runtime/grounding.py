@@ -145,8 +145,10 @@ class KeyframeTargets:
         path, the one target that converged, turned Hand Over's cup 87 deg in the hand (layout 16); the cup
         turned 45 deg about its axis was 8 mm out of reach.
         """
-        j = next((j for j, o in enumerate(options) if chosen is not None and o is chosen.option), None)
-        if j is None or held is None or not tips(options[0].T_robot_ee, chosen.option.T_robot_ee, held[1]):
+        if chosen is None or held is None or not tips(options[0].T_robot_ee, chosen.option.T_robot_ee, held[1]):
+            return None
+        j = next((j for j, o in enumerate(options) if o is chosen.option), None)
+        if j is None:  # a retreat, tried after the options
             return None
         upright = [r for o, r in zip(options[:j], tried[:j], strict=True)
                    if not tips(options[0].T_robot_ee, o.T_robot_ee, held[1])]

@@ -98,8 +98,7 @@ def held_fallbacks(T_centric: SE3, held: tuple[str, SE3], T_wrist: SE3, round_he
 
 def held_tilt(T_first: SE3, T_chosen: SE3, T_ee_held: SE3) -> float:
     """Angle [rad] between the held object's axis (its z) under the EE targets ``T_chosen`` and ``T_first``."""
-    z_chosen, z_first = ((T @ T_ee_held).rotation.as_matrix()[:, 2] for T in (T_chosen, T_first))
-    return float(np.arccos(np.clip(z_chosen @ z_first, -1.0, 1.0)))
+    return (T_first @ T_ee_held).rotation.tilt_to((T_chosen @ T_ee_held).rotation)
 
 
 def tips(T_first: SE3, T_chosen: SE3, T_ee_held: SE3) -> bool:

@@ -82,3 +82,9 @@ def test_the_chordal_mean_of_symmetric_turns_is_the_centre(R, angle):
     assert np.allclose(mean, centre, atol=1e-9)
     assert np.allclose(chordal_mean(np.stack([centre] * 3)), centre, atol=1e-12)
     assert np.linalg.det(chordal_mean(np.stack(turns[:1] + [centre]))) == pytest.approx(1.0)
+
+
+@given(rotations(), st.floats(-np.pi, np.pi), st.floats(0.0, np.pi))
+def test_tilt_is_blind_to_a_spin_about_z_and_measures_a_turn_about_x(r: SO3, spin: float, tilt: float) -> None:
+    assert r.tilt_to(r @ SO3.from_rpy(0.0, 0.0, spin)) == pytest.approx(0.0, abs=1e-6)
+    assert r.tilt_to(r @ SO3.from_rpy(tilt, 0.0, 0.0)) == pytest.approx(tilt, abs=1e-6)

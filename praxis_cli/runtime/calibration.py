@@ -4,15 +4,23 @@ From the robot-frame positions of the task objects: x of the object with the lar
 over the objects. The height is corrected first, toward the demonstration's mean object height z_ref; then
 (x, y) is driven toward (x_ref, y_ref) = (0.4, 0) m by a bounded PI law with deadbands eps_x, eps_y and speed
 clips v_max, issued at a fixed rate until both errors are inside their deadbands (manipulation-ready).
+
+One addition to the paper's law, before it starts: the heading. Where the table the task stands at is perceived,
+the robot first turns in place until it faces a side of the table squarely (:func:`heading_error`,
+:func:`heading_rate`), as the demonstration's camera did. A turning approach stops with the target ahead but the
+body up to 12 deg across the table, and the x/y law alone leaves it so (docs/RUNTIME.md, "Facing the table").
 """
 
 from __future__ import annotations
 
 import enum
+import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 
 import numpy as np
+
+from praxis_cli.geometry import SE3
 
 
 @dataclass(frozen=True)
@@ -38,6 +46,10 @@ class CalibrationConfig:
         timeout_s: Give up after this long [s].
         capture_radius_m: Navigation success: every object within this distance of (x_ref, y_ref) in xy [m]
             (navigation stops up to 0.7 m short of the objects, ``navigation.StoppingRegion``).
+        align_heading: Turn to face the perceived table squarely before the (x, y) law (not in the paper).
+        eps_yaw_rad: Heading deadband [rad].
+        k_yaw: Proportional gain on the heading [1/s].
+        yaw_rate_max_radps: Turn-rate clip [rad/s].
     """
 
     x_ref_m: float = 0.4
@@ -57,6 +69,10 @@ class CalibrationConfig:
     settle_s: float = 0.4
     timeout_s: float = 20.0
     capture_radius_m: float = 0.4
+    align_heading: bool = True
+    eps_yaw_rad: float = math.radians(1.0)
+    k_yaw: float = 1.0
+    yaw_rate_max_radps: float = 0.3
 
     def as_dict(self) -> dict[str, object]:
         """The parameters as a JSON-ready dict."""
@@ -164,6 +180,25 @@ class PostureCalibrator:
         return float(v[0]), float(v[1])
 
 
+def heading_error(T_robot_fixture: SE3) -> float:
+    """The turn [rad, counter-clockwise +] that makes the robot face a side of the fixture squarely.
+
+    The fixture's yaw in the robot frame (its x axis about the robot's z), wrapped to the nearest quarter turn:
+    in [-pi/4, pi/4). A rectangular table has four sides, any of which the robot may stand at; its frame's axes
+    are the demonstration robot frame's (``tasks/fixtures.py``).
+    """
+    R = T_robot_fixture.rotation.as_matrix()
+    yaw = math.atan2(float(R[1, 0]), float(R[0, 0]))
+    return (yaw + math.pi / 4.0) % (math.pi / 2.0) - math.pi / 4.0
+
+
+def heading_rate(error_rad: float, config: CalibrationConfig) -> float:
+    """Yaw rate [rad/s] toward a zero heading error: proportional, clipped, 0 inside the deadband."""
+    if abs(error_rad) <= config.eps_yaw_rad:
+        return 0.0
+    return float(np.clip(config.k_yaw * error_rad, -config.yaw_rate_max_radps, config.yaw_rate_max_radps))
+
+
 def within_capture(positions_robot: Mapping[str, np.ndarray], config: CalibrationConfig) -> bool:
     """Navigation success: every object's xy within ``capture_radius_m`` of (x_ref, y_ref)."""
     ref = np.array([config.x_ref_m, config.y_ref_m])
@@ -180,5 +215,7 @@ __all__ = [
     "CalibrationPhase",
     "PostureCalibrator",
     "calibration_feature",
+    "heading_error",
+    "heading_rate",
     "within_capture",
 ]

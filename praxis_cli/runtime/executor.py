@@ -22,6 +22,8 @@ from praxis_cli.runtime.calibration import (
     CalibrationPhase,
     PostureCalibrator,
     calibration_feature,
+    heading_error,
+    heading_rate,
     within_capture,
 )
 from praxis_cli.runtime.clearance import ObjectBounds
@@ -176,6 +178,7 @@ class Executor:
         t0 = self.loop.t_s
         if not self.config.calibrate:
             return StepResult("calibration", 2, True, detail="skipped (--no-calibration)")
+        self._align_heading()
         cfg = self._calibration_config(skills, objects)
         calibrator = PostureCalibrator(cfg, self.loop.obs.base.height_m)
         period = max(1, int(round(1.0 / (cfg.rate_hz * CONTROL_DT_S))))
@@ -200,6 +203,41 @@ class Executor:
                                       detail=f"ready, error x {out.error[0]:+.3f} y {out.error[1]:+.3f} m")
             self.loop.step(base=command)
         return StepResult("calibration", 2, False, duration_s=self.loop.t_s - t0, detail=f"timeout {cfg.timeout_s} s")
+
+    def _align_heading(self) -> None:
+        """Turn in place until the robot faces the perceived fixture squarely (``calibration.heading_error``).
+
+        Skipped without a perceived fixture or inside the deadband; stops on stale perception or after the
+        calibration timeout (the (x, y) law then runs from wherever the turn got to).
+        """
+        cfg = self.config.calibration
+        error = self._heading_error() if cfg.align_heading else None
+        if error is None or heading_rate(error, cfg) == 0.0:
+            return
+        self._event("calibration", f"heading {math.degrees(error):+.1f} deg across the {self.fixture.name}: turning "
+                    "to face it", {"heading_error_rad": error})
+        period = max(1, int(round(1.0 / (cfg.rate_hz * CONTROL_DT_S))))
+        rate, inside_s = 0.0, 0.0
+        for tick in range(int(round(cfg.timeout_s / CONTROL_DT_S))):
+            if tick % period == 0:
+                error = self._heading_error()
+                if error is None:
+                    break
+                rate = heading_rate(error, cfg)
+                inside_s = inside_s + period * CONTROL_DT_S if rate == 0.0 else 0.0
+                if inside_s >= cfg.settle_s:
+                    break
+            self.loop.step(base=BaseCommand(0.0, 0.0, rate, self.loop.state.height_m))
+        self.loop.step(base=BaseCommand(0.0, 0.0, 0.0, self.loop.state.height_m))
+        self._event("calibration", f"heading {math.degrees(error or 0.0):+.1f} deg after turning",
+                    {"heading_error_rad": error})
+
+    def _heading_error(self) -> float | None:
+        """The fixture's heading error [rad] from a fresh estimate, or None when it is not perceived."""
+        estimate, name = self.loop.state.estimate, self.fixture.name if self.fixture is not None else ""
+        if name not in estimate.poses or estimate.age(name, self.loop.t_s) > self.config.safety.stale_perception_s:
+            return None
+        return heading_error(estimate.poses[name])
 
     def _calibration_config(self, skills: Sequence[Skill], objects: Sequence[str]) -> CalibrationConfig:
         """The calibration parameters: z_ref and x_ref for this run.

@@ -1,7 +1,19 @@
+import math
+
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from praxis_cli.runtime.calibration import CalibrationConfig, CalibrationPhase, PostureCalibrator, calibration_feature
+from praxis_cli.geometry import SE3
+from praxis_cli.runtime.calibration import (
+    CalibrationConfig,
+    CalibrationPhase,
+    PostureCalibrator,
+    calibration_feature,
+    heading_error,
+    heading_rate,
+)
 
 
 def test_feature_uses_largest_abs_x_and_means():
@@ -40,3 +52,39 @@ def test_inside_deadband_issues_no_motion():
     cal = PostureCalibrator(CalibrationConfig(), 0.79)
     out = cal.update(calibration_feature({"o": np.array([0.41, -0.015, 0.0])}), 0.1)
     assert (out.vx, out.vy) == (0.0, 0.0)
+
+
+_yaws = st.floats(-math.pi, math.pi, allow_nan=False)
+
+
+def _table(yaw):
+    return SE3.from_rpy_xyz((0.0, 0.0, yaw), (0.6, 0.1, -0.05))
+
+
+@settings(max_examples=200, deadline=None)
+@given(_yaws)
+def test_the_heading_error_is_the_tables_yaw_to_the_nearest_quarter_turn(yaw):
+    e = heading_error(_table(yaw))
+    assert -math.pi / 4 - 1e-9 <= e < math.pi / 4 + 1e-9
+    assert math.isclose(math.remainder(yaw - e, math.pi / 2), 0.0, abs_tol=1e-9)
+    for k in (1, 2, 3):  # any side of the table
+        turned = heading_error(_table(yaw + k * math.pi / 2))
+        assert math.isclose(math.remainder(turned - e, math.pi / 2), 0.0, abs_tol=1e-9)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.floats(-0.7, 0.7), st.floats(-0.5, 0.5))
+def test_turning_the_robot_by_the_heading_error_faces_the_table(yaw, tilt):
+    # The robot turns about its own z by e: the table's pose in the new robot frame is Rz(-e) T.
+    T = SE3.from_rpy_xyz((0.0, tilt, yaw), (0.6, 0.1, -0.05))
+    e = heading_error(T)
+    after = SE3.from_rpy_xyz((0.0, 0.0, -e), (0.0, 0.0, 0.0)) @ T
+    assert abs(heading_error(after)) < 1e-9
+
+
+def test_heading_rate_has_a_deadband_a_sign_and_a_clip():
+    cfg = CalibrationConfig()
+    assert heading_rate(0.9 * cfg.eps_yaw_rad, cfg) == 0.0
+    assert heading_rate(-0.9 * cfg.eps_yaw_rad, cfg) == 0.0
+    assert heading_rate(0.1, cfg) == pytest.approx(cfg.k_yaw * 0.1) and heading_rate(-0.1, cfg) < 0.0
+    assert heading_rate(0.7, cfg) == cfg.yaw_rate_max_radps and heading_rate(-0.7, cfg) == -cfg.yaw_rate_max_radps

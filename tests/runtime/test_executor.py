@@ -1,5 +1,7 @@
 """Executor against the fake backend: retries, switches, verifier decisions, CLI exit codes."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -328,3 +330,28 @@ def test_a_giving_hand_turns_its_thumb_out_as_it_opens_beside_the_held_cup_unles
     # fully open, the thumb's rotation at 0 too, within 0.5 s of a command with the thumb turned in
     turned_out = [n for n in range(25, len(hands)) if not hands[n].any() and (hands[n - 25:n, 1] >= 500).any()]
     assert bool(turned_out) == turned
+
+
+def _turned_run(align):
+    """A run started 8 deg across the table, the table perceived: the final pelvis yaw from the ready pose [deg]."""
+    task = get_task("hand_over")
+    layout = {**task.default_layout().poses, task.fixture.name: task.T_robot_fixture}
+    backend = GraspingFake(layout, StartPose(0.0, 0.0, np.radians(8.0)))
+    backend.connect()
+    perception = OracleEstimator(backend.object_poses, EXACT)
+    config = RunConfig(navigate=False, max_retries=0,
+                       calibration=replace(RunConfig().calibration, align_heading=align))
+    log = EventLog()
+    Executor(backend, perception, TargetSeekingPlanner(), AlwaysSucceeds(), config, log=log,
+             fixture=task.fixture).run([task_skill("hand_over")])
+    T_ready_pelvis = backend._T_world_robot0.inverse() @ backend.observe().base.T_world_pelvis
+    return np.degrees(T_ready_pelvis.rotation.as_rpy()[2]), log.texts
+
+
+def test_calibration_turns_the_robot_to_face_the_table_squarely_unless_told_not_to():
+    yaw, texts = _turned_run(align=True)
+    assert abs(yaw) <= np.degrees(RunConfig().calibration.eps_yaw_rad) + 0.5, yaw
+    assert any("turning to face it" in t for t in texts)
+    yaw_off, texts_off = _turned_run(align=False)
+    assert yaw_off == pytest.approx(8.0, abs=1.0)
+    assert not any("turning to face it" in t for t in texts_off)

@@ -100,6 +100,8 @@ class KinematicBaseController:
         self._velocity = np.zeros(3)  # vx, vy [m/s], yaw rate [rad/s]
         self._noise = np.zeros(3)
         self._rng = np.random.default_rng(self.options.seed)
+        self._pose_key: tuple[float, float, float, float] | None = None
+        self._T_world_pelvis = SE3.identity()
 
     def update(self, command: BaseCommand | None, dt: float) -> None:
         """Advance ``dt`` [s] toward ``command``.
@@ -130,6 +132,14 @@ class KinematicBaseController:
         self._noise = decay * self._noise + kick
 
     def state(self) -> BaseState:
-        """Pose (flat, at the current height), velocity including noise, and height."""
-        T = SE3.from_rpy_xyz((0.0, 0.0, self._pose[2]), (self._pose[0], self._pose[1], self._height))
-        return BaseState(T_world_pelvis=T, velocity=self._velocity + self._noise, height_m=self._height)
+        """Pose (flat, at the current height), velocity including noise, and height.
+
+        The pose object is reused while x, y, yaw and height are unchanged (a standing robot's, every physics
+        step of manipulation), so a backend can keep what it derived from it.
+        """
+        key = (float(self._pose[0]), float(self._pose[1]), float(self._pose[2]), self._height)
+        if key != self._pose_key:
+            self._pose_key = key
+            self._T_world_pelvis = SE3.from_rpy_xyz((0.0, 0.0, key[2]), (key[0], key[1], key[3]))
+        return BaseState(T_world_pelvis=self._T_world_pelvis, velocity=self._velocity + self._noise,
+                         height_m=self._height)

@@ -86,3 +86,14 @@ def test_height_follows_the_command_at_a_limited_rate():
 def test_rejects_non_positive_time_constant():
     with pytest.raises(InvalidInputError):
         KinematicBaseOptions(time_constant_s=0.0)
+
+
+def test_a_standing_base_reports_one_pose_object_and_a_moving_one_a_new_pose_each_step():
+    c = _quiet()
+    first, again = c.state().T_world_pelvis, c.state().T_world_pelvis
+    assert first is again
+    c.update(BaseCommand(0.2, 0.0, 0.1, 0.793), 0.002)
+    moved = c.state().T_world_pelvis
+    assert moved is not first and not np.allclose(moved.translation, first.translation, atol=0.0, rtol=0.0)
+    expected = SE3.from_rpy_xyz((0.0, 0.0, c._pose[2]), (c._pose[0], c._pose[1], c._height))
+    assert np.array_equal(moved.as_matrix(), expected.as_matrix())

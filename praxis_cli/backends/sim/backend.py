@@ -26,7 +26,7 @@ from praxis_cli.backends.sim.camera import HeadCameraRenderer
 from praxis_cli.backends.sim.legs import standing_leg_posture
 from praxis_cli.backends.sim.options import SimOptions
 from praxis_cli.backends.sim.scene import HEAD_CAMERA, build_sim_spec
-from praxis_cli.backends.sim.state import SimIndex, pelvis_pose, write_base
+from praxis_cli.backends.sim.state import BaseWriter, SimIndex, pelvis_pose, write_base
 from praxis_cli.backends.sim.tactile import FingertipTactile
 from praxis_cli.errors import BackendUnavailableError
 from praxis_cli.geometry import SE3, SO3, Side
@@ -82,6 +82,8 @@ class MujocoSimBackend:
         self.data = mujoco.MjData(self.model)
         self._index = SimIndex(self.model, self.task)
         self._tactile = FingertipTactile(self.model)
+        self._base_writer = BaseWriter(self._index)
+        self._hand_slew = {side: _HandSlew(side, self.options.physics_timestep_s) for side in Side}
         self._steps_per_tick = max(1, round(CONTROL_DT_S / self.options.physics_timestep_s))
         self._reset()
 
@@ -145,22 +147,17 @@ class MujocoSimBackend:
             self._slew_hands(m.opt.timestep)
             d.ctrl[:] = [self._targets[n] for n in self._index.actuator_names]
             if self._wbc.kinematic:
-                write_base(d, self._index, base)
+                self._base_writer.write(d, base)
             mujoco.mj_step(m, d)
             if self._wbc.kinematic:
-                write_base(d, self._index, base)
+                self._base_writer.write(d, base)
         mujoco.mj_forward(m, d)
         return float(d.time)
 
     def _slew_hands(self, dt: float) -> None:
         """Move each Revo2 motor's joint target toward its command at the joint's velocity limit."""
-        ranges = joint_ranges()
         for side in Side:
-            names = motor_joint_names(side)
-            current = np.array([self._targets[n] for n in names])
-            limit = np.array([ranges[n].velocity for n in names]) * dt
-            step = np.clip(self._hand_targets[side] - current, -limit, limit)
-            self._targets.update(zip(names, (current + step).tolist(), strict=True))
+            self._hand_slew[side].step(self._targets, self._hand_targets[side], dt)
 
     def observe(self) -> Observation:
         """Joint states, hand motor positions, fingertip tactile and base odometry at the current tick."""
@@ -231,3 +228,20 @@ class MujocoSimBackend:
         """Simulation time [s]."""
         self._require()
         return float(self.data.time)
+
+
+class _HandSlew:
+    """One hand's Revo2 joint targets [rad], moved toward their commands at the joints' velocity limits."""
+
+    def __init__(self, side: Side, dt: float) -> None:
+        self.names = motor_joint_names(side)
+        ranges = joint_ranges()
+        self._velocity = np.array([ranges[n].velocity for n in self.names])
+        self._dt, self._limit = dt, self._velocity * dt
+
+    def step(self, targets: dict[str, float], command: np.ndarray, dt: float) -> None:
+        """Move this hand's entries of ``targets`` toward ``command`` (6,) by at most ``dt`` [s] at the limits."""
+        limit = self._limit if dt == self._dt else self._velocity * dt
+        current = np.array([targets[n] for n in self.names])
+        step = np.clip(command - current, -limit, limit)
+        targets.update(zip(self.names, (current + step).tolist(), strict=True))

@@ -46,10 +46,31 @@ def pelvis_pose(data, index: SimIndex) -> SE3:  # noqa: ANN001
 
 def write_base(data, index: SimIndex, state: BaseState) -> None:  # noqa: ANN001
     """Set the floating base to ``state``: pose, world linear velocity and body angular velocity."""
-    quat, pos = state.T_world_pelvis.as_quat_wxyz_xyz()
-    a, d = index.base_qpos, index.base_dof
-    data.qpos[a : a + 3], data.qpos[a + 3 : a + 7] = pos, quat
-    R = state.T_world_pelvis.rotation.as_matrix()
-    vx, vy, wz = state.velocity
-    data.qvel[d : d + 3] = R @ np.array([vx, vy, 0.0])
-    data.qvel[d + 3 : d + 6] = (0.0, 0.0, wz)
+    BaseWriter(index).write(data, state)
+
+
+class BaseWriter:
+    """Writes base states into the floating base, every physics step of a kinematic base.
+
+    Keeps the qpos and rotation it derived from the last pose object, which a standing base repeats
+    (``KinematicBaseController.state``): the same numbers as deriving them again, without the cost.
+    """
+
+    def __init__(self, index: SimIndex) -> None:
+        self._a, self._d = index.base_qpos, index.base_dof
+        self._T: SE3 | None = None
+        self._qpos = np.zeros(7)
+        self._R = np.eye(3)
+
+    def write(self, data, state: BaseState) -> None:  # noqa: ANN001
+        """Set the floating base to ``state``: pose, world linear velocity and body angular velocity."""
+        if state.T_world_pelvis is not self._T:
+            self._T = state.T_world_pelvis
+            quat, pos = self._T.as_quat_wxyz_xyz()
+            self._qpos = np.concatenate([pos, quat])
+            self._R = self._T.rotation.as_matrix()
+        a, d = self._a, self._d
+        data.qpos[a : a + 7] = self._qpos
+        vx, vy, wz = state.velocity
+        data.qvel[d : d + 3] = self._R @ np.array([vx, vy, 0.0])
+        data.qvel[d + 3 : d + 6] = (0.0, 0.0, wz)

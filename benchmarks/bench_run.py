@@ -43,8 +43,8 @@ def main() -> None:
     p.add_argument("--only", default="", metavar="I,J,...",
                    help="run only these trials (the layouts are still drawn in order, so trial i is the same layout)")
     p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
-                   help="override a numeric RunConfig field, e.g. --set wrap_clearance_m=0.01; a dotted name "
-                        "reaches a nested one, e.g. --set tactile_config.f_finger_max=8")
+                   help="override a numeric or boolean RunConfig field, e.g. --set wrap_clearance_m=0.01; a dotted "
+                        "name reaches a nested one, e.g. --set calibration.align_heading=false")
     a = p.parse_args()
     base = RunConfig(navigate=a.start_distance > 0)
     for item in a.set:
@@ -85,10 +85,17 @@ def _trials(parser: argparse.ArgumentParser, only: str, trials: int) -> set[int]
 
 
 def _override(config: object, name: str, value: str) -> object:
-    """``config`` with the (dotted) numeric field ``name`` set to ``value``, cast to the field's type."""
+    """``config`` with the (dotted) numeric or boolean field ``name`` set to ``value``, cast to the field's type."""
     head, _, rest = name.partition(".")
     current = getattr(config, head)
-    new = _override(current, rest, value) if rest else type(current)(value)
+    if rest:
+        new = _override(current, rest, value)
+    elif isinstance(current, bool):
+        if value.lower() not in ("true", "false", "1", "0"):
+            raise SystemExit(f"--set {name}={value}: expected true, false, 1 or 0")
+        new = value.lower() in ("true", "1")
+    else:
+        new = type(current)(value)
     return replace(config, **{head: new})  # type: ignore[type-var]
 
 

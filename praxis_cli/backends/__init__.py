@@ -36,7 +36,8 @@ def create_backend(
     if name == "sim":
         return MujocoSimBackend(task, layout, SimOptions(seed=seed))
     if name == "fake":
-        return FakeBackend(FakeOptions(object_poses=dict(layout.poses)))
+        # The table is perceived like the objects (the simulator's ground truth has it too); it never moves.
+        return FakeBackend(FakeOptions(object_poses={task.fixture.name: task.T_robot_fixture, **layout.poses}))
     raise UnknownNameError("backend", name, BACKEND_NAMES)
 
 

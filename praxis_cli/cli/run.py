@@ -27,6 +27,9 @@ def run(
     perception: Annotated[str, typer.Option(help="oracle or camera.")] = "oracle",
     no_tactile: Annotated[bool, typer.Option("--no-tactile", help="Disable tactile grasp regulation.")] = False,
     no_calibration: Annotated[bool, typer.Option("--no-calibration", help="Skip posture calibration.")] = False,
+    no_heading: Annotated[
+        bool, typer.Option("--no-heading", help="Calibrate without first turning to face the table squarely.")
+    ] = False,
     mirror: Annotated[bool, typer.Option("--mirror", help="Mirror the skills across the sagittal plane.")] = False,
     retry_from: Annotated[
         str, typer.Option(help="Recovery restarts from the failed step's first keyframe (step) or the skill's (skill).")
@@ -38,6 +41,7 @@ def run(
     import numpy as np
 
     from praxis_cli import backends
+    from praxis_cli.runtime.calibration import CalibrationConfig
     from praxis_cli.runtime.config import RETRY_FROM, RunConfig
     from praxis_cli.runtime.interface import BackendOptions
     from praxis_cli.runtime.result import format_table
@@ -55,7 +59,8 @@ def run(
     if retry_from not in RETRY_FROM:
         raise InvalidInputError(f"retry-from is {retry_from!r}, expected one of {', '.join(RETRY_FROM)}")
     config = RunConfig(calibrate=not no_calibration, tactile=not no_tactile, mirror=mirror,
-                       navigate=start_distance > 0, retry_from=retry_from)
+                       navigate=start_distance > 0, retry_from=retry_from,
+                       calibration=CalibrationConfig(align_heading=not no_heading))
     options = SessionOptions(perception=perception, log_path=log)
     if perception not in PERCEPTION_NAMES:
         raise InvalidInputError(f"perception is {perception!r}, expected one of {', '.join(PERCEPTION_NAMES)}")

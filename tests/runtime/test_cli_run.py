@@ -14,3 +14,21 @@ def test_exit_codes(tmp_path, capsys):
     code = main(["run", str(path), "--backend", "fake", "--start-distance", "0", "--json"])
     assert code in (0, 6)
     assert '"steps"' in capsys.readouterr().out
+
+
+
+def test_no_heading_reaches_the_calibration_config(tmp_path, monkeypatch):
+    from praxis_cli.runtime import session
+
+    path = tmp_path / "ho.json"
+    save_skill(task_skill("hand_over"), path)
+    seen = []
+    real = session.run_skills
+    def spy(backend, task, skills, config, options):
+        seen.append(config)
+        return real(backend, task, skills, config, options)
+
+    monkeypatch.setattr(session, "run_skills", spy)
+    for extra in ([], ["--no-heading"]):
+        main(["run", str(path), "--backend", "fake", "--start-distance", "0", *extra])
+    assert [c.calibration.align_heading for c in seen] == [True, False]

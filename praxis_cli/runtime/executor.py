@@ -233,7 +233,7 @@ class Executor:
                     {"heading_error_rad": error})
 
     def _heading_error(self) -> float | None:
-        """The fixture's heading error [rad] from a fresh estimate, or None when it is not perceived."""
+        """The fixture's heading error [rad] in the latest estimate; None when it is not perceived or stale."""
         estimate, name = self.loop.state.estimate, self.fixture.name if self.fixture is not None else ""
         if name not in estimate.poses or estimate.age(name, self.loop.t_s) > self.config.safety.stale_perception_s:
             return None

@@ -11,6 +11,7 @@ frames are JPEG ``foxglove.CompressedImage`` (downsampled in time). Topics are u
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -41,6 +42,7 @@ class RunLog(Protocol):  # noqa: D101 - methods documented on McapRunLog
     def event(self, t_s: float, stage: str, text: str, data: dict[str, Any] | None = None) -> None: ...  # noqa: D102
     def camera(self, frame: CameraFrame) -> None: ...  # noqa: D102
     def ee(self, t_s: float, T_robot_ee: dict[Side, SE3]) -> None: ...  # noqa: D102
+    def grasp(self, t_s: float, side: Side, state: Callable[[], dict[str, Any]]) -> None: ...  # noqa: D102
     def close(self) -> None: ...  # noqa: D102
 
 
@@ -63,6 +65,9 @@ class NullRunLog:
 
     def ee(self, t_s: float, T_robot_ee: dict[Side, SE3]) -> None:  # noqa: D102
         del t_s, T_robot_ee
+
+    def grasp(self, t_s: float, side: Side, state: Callable[[], dict[str, Any]]) -> None:  # noqa: D102
+        del t_s, side, state  # never computed
 
     def close(self) -> None:  # noqa: D102
         """Nothing to close."""
@@ -143,6 +148,14 @@ class McapRunLog:
         """EE transforms (measured, from forward kinematics)."""
         tfs = [_transform(t_s, "pelvis", f"{s}_ee", T) for s, T in T_robot_ee.items()]
         self._json("/praxis/tf_ee", t_s, {"transforms": tfs}, "foxglove.FrameTransforms", _TF_SCHEMA)
+
+    def grasp(self, t_s: float, side: Side, state: Callable[[], dict[str, Any]]) -> None:  # noqa: D102
+        """One hand's grasp regulator after its step, every tick.
+
+        ``state()`` gives it JSON-ready (``tactile.TactileRegulator.summary``); a log that records nothing never
+        calls it.
+        """
+        self._json("/praxis/grasp", t_s, {"side": str(side), **state()})
 
     def event(self, t_s: float, stage: str, text: str, data: dict[str, Any] | None = None) -> None:  # noqa: D102
         """A stage event (navigation actions, calibration phases, keyframes, verifier decisions, retries)."""

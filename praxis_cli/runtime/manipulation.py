@@ -12,6 +12,7 @@ again, failure ends the attempt (the executor re-perceives and restarts, ``attem
 from __future__ import annotations
 
 from collections.abc import Mapping
+from functools import partial
 
 import numpy as np
 
@@ -354,8 +355,9 @@ class SkillRunner:
         self._feedforward.update({s: np.asarray(v, float) for s, v in feedforward.items()})
         for side, ff in feedforward.items():
             reading = obs.tactile.get(side, TactileReading.zero())
-            result = self.regulators[side].step(ff, reading, closed.get(side, False), CONTROL_DT_S,
-                                                obs.hand_motors.get(side))
+            regulator, measured = self.regulators[side], obs.hand_motors.get(side)
+            result = regulator.step(ff, reading, closed.get(side, False), CONTROL_DT_S, measured)
+            self.loop.log.grasp(obs.t_s, side, partial(regulator.summary, result, np.asarray(ff, float), measured))
             out[side] = result.motors.astype(float)
             if result.engaged:
                 self.tactile_log.append((obs.t_s, side, True, result.f_star))

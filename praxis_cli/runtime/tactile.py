@@ -254,6 +254,24 @@ class TactileRegulator:
         self._move_caps(seek)
         return self._output(ff, True, c, f_star, targets)
 
+    def summary(self, out: TactileOutput, feedforward: np.ndarray, measured: np.ndarray | None) -> dict[str, object]:
+        """The step's state, JSON-ready, for the run log: forces [N], motor units [/1000], stiffness [N/m].
+
+        ``out`` is what :meth:`step` returned for ``feedforward`` (6,) and the ``measured`` motor positions (6,).
+        Caps are null for fingers without a contact stop.
+        """
+        st = self.state
+        return {
+            "engaged": bool(out.engaged), "gripped": bool(st.gripped), "contacts": [bool(c) for c in out.contacts],
+            "f_star_n": round(float(out.f_star), 4), "targets_n": [round(float(f), 4) for f in out.targets_n],
+            "kappa_n_per_m": None if out.kappa is None else round(float(out.kappa), 2),
+            "feedforward_units": [round(float(u), 1) for u in feedforward],
+            "command_units": [int(u) for u in out.motors],
+            "cap_units": [None if np.isnan(u) else round(float(u), 1) for u in st.cap_units],
+            "thumb_anchor_units": None if st.thumb_anchor_units is None else round(st.thumb_anchor_units, 1),
+            "thumb_gives": bool(self._thumb_gives(measured)),
+        }
+
     def _thumb_gives(self, measured: np.ndarray | None) -> bool:
         """Whether the measured thumb rotation is more than ``thumb_give_units`` behind its anchor."""
         anchor = self.state.thumb_anchor_units

@@ -130,7 +130,7 @@ def test_run_log_holds_every_topic(tmp_path):
         for _, channel, _ in reader.iter_messages():
             counts[channel.topic] = counts.get(channel.topic, 0) + 1
     for topic in ("/praxis/config", "/praxis/joint_states", "/praxis/command", "/praxis/tf", "/praxis/tf_ee",
-                  "/praxis/tactile", "/praxis/events"):
+                  "/praxis/tactile", "/praxis/grasp", "/praxis/events"):
         assert counts.get(topic, 0) > 0, (topic, counts)
     images = [t for t in counts if "image" in t or "color" in t]
     assert images and counts[images[0]] >= 5, counts

@@ -157,3 +157,20 @@ def test_the_fingers_stop_closing_once_the_thumbs_rotation_is_pushed_back(aux_pu
     outs = [reg.step(np.full(6, 700.0), under, closed=True, dt=0.02, measured=measured) for _ in range(10)]
     assert bool(outs[-1].motors[2] > first.motors[2]) is fingers_close
     assert outs[-1].motors[2] >= first.motors[2]  # held, not opened, while under target
+
+
+def test_the_regulators_summary_is_json_and_reports_the_step_it_follows():
+    import json
+
+    reg = TactileRegulator(TactileConfig(min_contacts=2, f_min=8.0, f_max=8.0, thumb_give_units=30.0))
+    under = TactileReading(np.array([8.0, 6.0, 6.0, 0.0, 0.0]), np.zeros((5, 2)), np.full(5, 1e-4))
+    measured = np.array([400.0, 900.0, 400.0, 400.0, 400.0, 400.0])
+    ff = np.full(6, 700.0)
+    out = reg.step(ff, under, closed=True, dt=0.02, measured=measured)
+    held = json.loads(json.dumps(reg.summary(out, ff, measured)))
+    assert held["engaged"] and not held["gripped"] and held["f_star_n"] == 8.0
+    assert held["contacts"] == [True, True, True, False, False]
+    assert held["command_units"] == [int(u) for u in out.motors] and held["thumb_anchor_units"] == 900.0
+    assert held["cap_units"][2] is not None and held["cap_units"][4] is None and not held["thumb_gives"]
+    measured[1] = 860.0
+    assert reg.summary(reg.step(ff, under, True, 0.02, measured), ff, measured)["thumb_gives"]

@@ -37,7 +37,7 @@ from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReadi
 from praxis_cli.runtime.loop import ControlLoop, arm_q
 from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule
 from praxis_cli.runtime.tactile import TactileRegulator
-from praxis_cli.runtime.thumb import beside, thumb_blocked
+from praxis_cli.runtime.thumb import thumb_blocked, turns_out_giving
 from praxis_cli.runtime.trajectory import JointLimits, plan_path
 from praxis_cli.runtime.verifier import Decision, Verdict, Verifier, VerifierQuery
 from praxis_cli.runtime.vias import TRANSIT_CLEARANCE_M, ViaPlanner
@@ -221,18 +221,11 @@ class SkillRunner:
         self._move(dict(st.arm), motors, closed, OPEN_FINGERS_S, height_m)
 
     def _turns_thumb_out(self, side: Side) -> bool:
-        """Whether ``side``'s empty hand, giving, turns its thumb out of opposition as it opens.
-
-        Giving: within ``TRANSIT_CLEARANCE_M`` of an object the other hand holds. The opposed thumb, 9.7 cm out
-        of the palm beside the cup, stayed within 3 mm of it backing out and pressed on it at 2-13 N on the
-        rise as the cup tilted out of the taking hand (Hand Over, layout 5). Not where the turn would sweep the
-        thumb into the cup (``thumb.thumb_blocked``).
-        """
+        """Whether ``side``'s empty hand, giving, turns its thumb out as it opens (``thumb.turns_out_giving``)."""
         held = {h[0] for s, h in self.attempt.in_hand.items() if s != side}
         objects = {n: o for n, o in self._obstacle_poses().items() if n in held}
-        T_ee, aux = self.kin.forward(self.loop.state.arm[side], str(side)), self._measured_aux(side)
-        given = beside(T_ee, objects, str(side), aux)
-        return bool(given) and not thumb_blocked(T_ee, given, str(side), aux, 0.0)
+        T_ee = self.kin.forward(self.loop.state.arm[side], str(side))
+        return turns_out_giving(T_ee, objects, str(side), self._measured_aux(side))
 
     def _measured_aux(self, side: Side) -> float:
         """The measured thumb rotation (ThumbAux) of ``side``'s hand [/1000]."""

@@ -39,4 +39,16 @@ def thumb_blocked(T_robot_ee: SE3, objects: Objects, side: str, measured_units: 
     return bool(near) and thumb_sweep_dip(T_robot_ee, near, side, measured_units, commanded_units) > THUMB_SWEEP_SLACK_M
 
 
-__all__ = ["THUMB_SWEEP_SLACK_M", "beside", "thumb_blocked"]
+def turns_out_giving(T_robot_ee: SE3, held_by_other: Objects, side: str, measured_units: float) -> bool:
+    """Whether an empty hand, giving, turns its thumb out of opposition as it opens.
+
+    Giving: within ``TRANSIT_CLEARANCE_M`` of an object the other hand holds (``held_by_other``). The opposed
+    thumb, 9.7 cm out of the palm beside the cup, stayed within 3 mm of it backing out and pressed on it at
+    2-13 N on the rise as the cup tilted out of the taking hand (Hand Over, layout 5). Not where the turn would
+    sweep the thumb into the cup (:func:`thumb_blocked`).
+    """
+    given = beside(T_robot_ee, held_by_other, side, measured_units)
+    return bool(given) and not thumb_blocked(T_robot_ee, given, side, measured_units, 0.0)
+
+
+__all__ = ["THUMB_SWEEP_SLACK_M", "beside", "thumb_blocked", "turns_out_giving"]

@@ -78,6 +78,10 @@ class CalibrationConfig:
         """The parameters as a JSON-ready dict."""
         return asdict(self)
 
+    def period_ticks(self, control_dt_s: float) -> int:
+        """Control ticks of ``control_dt_s`` [s] between two updates at ``rate_hz`` (at least 1)."""
+        return max(1, int(round(1.0 / (self.rate_hz * control_dt_s))))
+
 
 class CalibrationPhase(enum.Enum):
     """Where the calibration is."""

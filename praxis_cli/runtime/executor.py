@@ -181,7 +181,7 @@ class Executor:
         self._align_heading()
         cfg = self._calibration_config(skills, objects)
         calibrator = PostureCalibrator(cfg, self.loop.obs.base.height_m)
-        period = max(1, int(round(1.0 / (cfg.rate_hz * CONTROL_DT_S))))
+        period = cfg.period_ticks(CONTROL_DT_S)
         command = BaseCommand(0.0, 0.0, 0.0, self.loop.state.height_m)
         phase = calibrator.phase
         for tick in range(int(round(cfg.timeout_s / CONTROL_DT_S))):
@@ -216,7 +216,7 @@ class Executor:
             return
         self._event("calibration", f"heading {math.degrees(error):+.1f} deg across the {self.fixture.name}: turning "
                     "to face it", {"heading_error_rad": error})
-        period = max(1, int(round(1.0 / (cfg.rate_hz * CONTROL_DT_S))))
+        period = cfg.period_ticks(CONTROL_DT_S)
         rate, inside_s = 0.0, 0.0
         for tick in range(int(round(cfg.timeout_s / CONTROL_DT_S))):
             if tick % period == 0:
@@ -229,8 +229,8 @@ class Executor:
                     break
             self.loop.step(base=BaseCommand(0.0, 0.0, rate, self.loop.state.height_m))
         self.loop.step(base=BaseCommand(0.0, 0.0, 0.0, self.loop.state.height_m))
-        self._event("calibration", f"heading {math.degrees(error or 0.0):+.1f} deg after turning",
-                    {"heading_error_rad": error})
+        after = "no longer perceived" if error is None else f"{math.degrees(error):+.1f} deg"
+        self._event("calibration", f"heading {after} after turning", {"heading_error_rad": error})
 
     def _heading_error(self) -> float | None:
         """The fixture's heading error [rad] in the latest estimate; None when it is not perceived or stale."""

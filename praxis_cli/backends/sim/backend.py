@@ -83,7 +83,7 @@ class MujocoSimBackend:
         self._index = SimIndex(self.model, self.task)
         self._tactile = FingertipTactile(self.model)
         self._base_writer = BaseWriter(self._index)
-        self._hand_slew = {side: _HandSlew(side, self.options.physics_timestep_s) for side in Side}
+        self._hand_slew = {side: _HandSlew(side, float(self.model.opt.timestep)) for side in Side}
         self._steps_per_tick = max(1, round(CONTROL_DT_S / self.options.physics_timestep_s))
         self._reset()
 
@@ -144,7 +144,7 @@ class MujocoSimBackend:
         for _ in range(self._steps_per_tick):
             self._wbc.update(self._base_command, m.opt.timestep)
             base = self._wbc.state()
-            self._slew_hands(m.opt.timestep)
+            self._slew_hands()
             d.ctrl[:] = [self._targets[n] for n in self._index.actuator_names]
             if self._wbc.kinematic:
                 self._base_writer.write(d, base)
@@ -154,10 +154,10 @@ class MujocoSimBackend:
         mujoco.mj_forward(m, d)
         return float(d.time)
 
-    def _slew_hands(self, dt: float) -> None:
-        """Move each Revo2 motor's joint target toward its command at the joint's velocity limit."""
+    def _slew_hands(self) -> None:
+        """Move each Revo2 motor's joint target toward its command at the joint's velocity limit, one step."""
         for side in Side:
-            self._hand_slew[side].step(self._targets, self._hand_targets[side], dt)
+            self._hand_slew[side].step(self._targets, self._hand_targets[side])
 
     def observe(self) -> Observation:
         """Joint states, hand motor positions, fingertip tactile and base odometry at the current tick."""
@@ -234,14 +234,13 @@ class _HandSlew:
     """One hand's Revo2 joint targets [rad], moved toward their commands at the joints' velocity limits."""
 
     def __init__(self, side: Side, dt: float) -> None:
+        """``dt``: the physics step [s] each :meth:`step` covers."""
         self.names = motor_joint_names(side)
         ranges = joint_ranges()
-        self._velocity = np.array([ranges[n].velocity for n in self.names])
-        self._dt, self._limit = dt, self._velocity * dt
+        self._limit = np.array([ranges[n].velocity for n in self.names]) * dt
 
-    def step(self, targets: dict[str, float], command: np.ndarray, dt: float) -> None:
-        """Move this hand's entries of ``targets`` toward ``command`` (6,) by at most ``dt`` [s] at the limits."""
-        limit = self._limit if dt == self._dt else self._velocity * dt
+    def step(self, targets: dict[str, float], command: np.ndarray) -> None:
+        """Move this hand's entries of ``targets`` toward ``command`` (6,) by one physics step at the limits."""
         current = np.array([targets[n] for n in self.names])
-        step = np.clip(command - current, -limit, limit)
+        step = np.clip(command - current, -self._limit, self._limit)
         targets.update(zip(self.names, (current + step).tolist(), strict=True))

@@ -17,7 +17,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from praxis_cli.errors import InvalidInputError
-from praxis_cli.geometry import SE3
+from praxis_cli.geometry import SE3, SO3
 from praxis_cli.runtime.interface import BaseCommand, BaseState
 
 
@@ -94,12 +94,13 @@ class KinematicBaseController:
         """Start at rest at ``T_world_pelvis``; roll and pitch are dropped (the pelvis stays flat)."""
         R = T_world_pelvis.rotation.as_matrix()
         x, y, z = T_world_pelvis.translation
-        self._pose = np.array([x, y, np.arctan2(R[1, 0], R[0, 0])])  # x [m], y [m], yaw [rad]
+        self._pose = [float(x), float(y), float(np.arctan2(R[1, 0], R[0, 0]))]  # x [m], y [m], yaw [rad]
         self._height = float(z)
         self._height_target = float(z)
-        self._velocity = np.zeros(3)  # vx, vy [m/s], yaw rate [rad/s]
-        self._noise = np.zeros(3)
-        self._rng = np.random.default_rng(self.options.seed)
+        self._velocity = [0.0, 0.0, 0.0]  # vx, vy [m/s], yaw rate [rad/s]
+        self._noise = [0.0, 0.0, 0.0]
+        self._normals = _NormalStream(self.options.seed)
+        self._decay: tuple[float, float, float] | None = None  # dt, the noise's decay and kick scale over dt
         self._pose_key: tuple[float, float, float, float] | None = None
         self._T_world_pelvis = SE3.identity()
 
@@ -107,29 +108,38 @@ class KinematicBaseController:
         """Advance ``dt`` [s] toward ``command``.
 
         The velocity follows with lag and acceleration limits, noise is added, the pose and height integrate.
+        Scalar arithmetic: the simulator calls this every 2 ms physics step.
         """
         o = self.options
-        target = np.zeros(3) if command is None else np.array([command.vx, command.vy, command.yaw_rate])
+        target = (0.0, 0.0, 0.0) if command is None else (command.vx, command.vy, command.yaw_rate)
         if command is not None:
             self._height_target = float(command.height_m)
-        step = (target - self._velocity) * min(dt / o.time_constant_s, 1.0)
-        limit = np.array([o.max_linear_accel, o.max_linear_accel, o.max_yaw_accel]) * dt
-        self._velocity = self._velocity + np.clip(step, -limit, limit)
+        gain = min(dt / o.time_constant_s, 1.0)
+        limits = (o.max_linear_accel * dt, o.max_linear_accel * dt, o.max_yaw_accel * dt)
+        self._velocity = [v + _clip((t - v) * gain, lim) for v, t, lim in zip(self._velocity, target, limits,
+                                                                              strict=True)]
         self._update_noise(target, dt)
-        v = self._velocity + self._noise
-        c, s = np.cos(self._pose[2]), np.sin(self._pose[2])
-        self._pose = self._pose + dt * np.array([c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]])
-        dh = (self._height_target - self._height) * min(dt / o.time_constant_s, 1.0)
-        self._height += float(np.clip(dh, -o.max_height_rate * dt, o.max_height_rate * dt))
+        vx, vy, wz = self._noisy_velocity()
+        c, s = float(np.cos(self._pose[2])), float(np.sin(self._pose[2]))
+        x, y, yaw = self._pose
+        self._pose = [x + dt * (c * vx - s * vy), y + dt * (s * vx + c * vy), yaw + dt * wz]
+        self._height += _clip((self._height_target - self._height) * gain, o.max_height_rate * dt)
 
-    def _update_noise(self, target: np.ndarray, dt: float) -> None:
+    def _update_noise(self, target: tuple[float, float, float], dt: float) -> None:
         """Ornstein-Uhlenbeck velocity noise, its size proportional to the commanded speed."""
         o = self.options
-        moving = np.any(target != 0.0)
-        sigma = (o.noise_fraction * np.abs(target) + o.noise_floor) if moving else np.zeros(3)
-        decay = np.exp(-dt / o.noise_time_s)
-        kick = sigma * np.sqrt(1.0 - decay**2) * self._rng.standard_normal(3)
-        self._noise = decay * self._noise + kick
+        if self._decay is None or self._decay[0] != dt:
+            decay = np.exp(-dt / o.noise_time_s)
+            self._decay = (dt, float(decay), float(np.sqrt(1.0 - decay**2)))
+        _, decay, scale = self._decay
+        moving = any(t != 0.0 for t in target)
+        sigmas = [(o.noise_fraction * abs(t) + o.noise_floor) if moving else 0.0 for t in target]
+        kicks = self._normals.take3()
+        self._noise = [decay * n + sigma * scale * k for n, sigma, k in zip(self._noise, sigmas, kicks, strict=True)]
+
+    def _noisy_velocity(self) -> list[float]:
+        """vx, vy [m/s], yaw rate [rad/s] with the noise."""
+        return [v + n for v, n in zip(self._velocity, self._noise, strict=True)]
 
     def state(self) -> BaseState:
         """Pose (flat, at the current height), velocity including noise, and height.
@@ -137,9 +147,38 @@ class KinematicBaseController:
         The pose object is reused while x, y, yaw and height are unchanged (a standing robot's, every physics
         step of manipulation), so a backend can keep what it derived from it.
         """
-        key = (float(self._pose[0]), float(self._pose[1]), float(self._pose[2]), self._height)
+        key = (self._pose[0], self._pose[1], self._pose[2], self._height)
         if key != self._pose_key:
             self._pose_key = key
-            self._T_world_pelvis = SE3.from_rpy_xyz((0.0, 0.0, key[2]), (key[0], key[1], key[3]))
-        return BaseState(T_world_pelvis=self._T_world_pelvis, velocity=self._velocity + self._noise,
+            self._T_world_pelvis = SE3(SO3.about_z(key[2]), np.array([key[0], key[1], key[3]]))
+        return BaseState(T_world_pelvis=self._T_world_pelvis, velocity=np.array(self._noisy_velocity()),
                          height_m=self._height)
+
+
+def _clip(value: float, limit: float) -> float:
+    """``value`` clipped to [-limit, limit] (``np.clip``'s result, on a float)."""
+    return min(max(value, -limit), limit)
+
+
+class _NormalStream:
+    """Standard normal draws of one seeded generator, three at a time, drawn from it in blocks.
+
+    A block of ``3 n`` draws holds the same numbers as ``n`` draws of three (numpy's ``Generator`` fills
+    an array in order), so the noise is that of drawing three per step, at a fraction of the cost.
+    """
+
+    _BLOCK = 3 * 512
+
+    def __init__(self, seed: int) -> None:
+        self._rng = np.random.default_rng(seed)
+        self._block: list[float] = []
+        self._next = 0
+
+    def take3(self) -> tuple[float, float, float]:
+        """The next three draws."""
+        if self._next == len(self._block):
+            self._block = self._rng.standard_normal(self._BLOCK).tolist()
+            self._next = 0
+        i = self._next
+        self._next += 3
+        return self._block[i], self._block[i + 1], self._block[i + 2]

@@ -136,7 +136,7 @@ class SE3:
     def inverse(self) -> SE3:
         """The inverse transform ``T_b_a``."""
         r_inv = self.rotation.inverse()
-        return SE3(r_inv, -(r_inv.matrix @ self.translation))
+        return _unchecked(r_inv, -(r_inv.matrix @ self.translation))
 
     @overload
     def __matmul__(self, other: SE3) -> SE3: ...
@@ -145,7 +145,7 @@ class SE3:
     def __matmul__(self, other: SE3 | FloatArray) -> SE3 | FloatArray:
         """Compose with another transform, or transform points of shape (3,) or (N, 3)."""
         if isinstance(other, SE3):
-            return SE3(
+            return _unchecked(
                 self.rotation @ other.rotation, self.rotation.matrix @ other.translation + self.translation
             )
         points = np.asarray(other, dtype=np.float64)
@@ -160,3 +160,12 @@ class SE3:
     def __repr__(self) -> str:
         q, t = self.as_quat_wxyz_xyz()
         return f"SE3(wxyz={np.round(q, 5).tolist()}, xyz={np.round(t, 5).tolist()})"
+
+
+def _unchecked(rotation: SO3, translation: FloatArray) -> SE3:
+    """An :class:`SE3` of a new translation (3,) computed from checked transforms (no copy, no check)."""
+    translation.setflags(write=False)
+    transform = object.__new__(SE3)
+    object.__setattr__(transform, "rotation", rotation)
+    object.__setattr__(transform, "translation", translation)
+    return transform

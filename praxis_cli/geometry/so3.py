@@ -87,6 +87,22 @@ class SO3:
         )
 
     @staticmethod
+    def about_z(yaw: float) -> SO3:
+        """The rotation by ``yaw`` [rad] about z: ``from_rpy(0, 0, yaw)``, to the last bit, at a fifth of the cost.
+
+        It evaluates Rodrigues' formula of :meth:`exp` on ``(0, 0, yaw)`` entry by entry; a flat base's pose
+        is built from it every physics step of a walk.
+        """
+        theta = abs(float(yaw))
+        if theta < _SMALL_ANGLE:
+            a, b = 1.0, 0.5
+        else:
+            a, b = float(np.sin(theta)) / theta, (1.0 - float(np.cos(theta))) / (theta * theta)
+        diagonal = 1.0 + (-(b * yaw) * yaw)
+        m = np.array([[diagonal, 0.0 + a * -yaw, 0.0], [0.0 + a * yaw, diagonal, 0.0], [0.0, 0.0, 1.0]])
+        return _unchecked(m)
+
+    @staticmethod
     def exp(omega: ArrayLike) -> SO3:
         """The exponential map of a rotation vector ``omega`` (3,) [rad] (Rodrigues' formula)."""
         w = frozen(omega, (3,), "rotation vector")
@@ -160,7 +176,7 @@ class SO3:
     # -- group operations --------------------------------------------------------------------------
     def inverse(self) -> SO3:
         """The inverse rotation (the transpose)."""
-        return SO3(self.matrix.T)
+        return _unchecked(np.array(self.matrix.T))
 
     @overload
     def __matmul__(self, other: SO3) -> SO3: ...
@@ -169,7 +185,7 @@ class SO3:
     def __matmul__(self, other: SO3 | FloatArray) -> SO3 | FloatArray:
         """Compose with another rotation, or rotate points of shape (3,) or (N, 3)."""
         if isinstance(other, SO3):
-            return SO3(self.matrix @ other.matrix)
+            return _unchecked(self.matrix @ other.matrix)
         points = np.asarray(other, dtype=np.float64)
         return points @ self.matrix.T
 
@@ -206,3 +222,15 @@ def quat_wxyz_from_xyzw(quat_xyzw: ArrayLike) -> FloatArray:
     if q.shape != (4,):
         raise InvalidInputError(f"quaternion has shape {q.shape}, expected (4,)")
     return np.array([q[3], q[0], q[1], q[2]])
+
+
+def _unchecked(matrix: FloatArray) -> SO3:
+    """An :class:`SO3` around a new rotation matrix built from checked ones (no copy, no finiteness check).
+
+    Composing and inverting rotations are the hot path of the runtime's geometry; their results are finite
+    rotations whenever their operands are.
+    """
+    matrix.setflags(write=False)
+    rotation = object.__new__(SO3)
+    object.__setattr__(rotation, "matrix", matrix)
+    return rotation

@@ -97,3 +97,46 @@ def test_a_standing_base_reports_one_pose_object_and_a_moving_one_a_new_pose_eac
     assert moved is not first and not np.allclose(moved.translation, first.translation, atol=0.0, rtol=0.0)
     expected = SE3.from_rpy_xyz((0.0, 0.0, c._pose[2]), (c._pose[0], c._pose[1], c._height))
     assert np.array_equal(moved.as_matrix(), expected.as_matrix())
+
+
+def _reference_poses(options: KinematicBaseOptions, commands: list[BaseCommand | None], dt: float) -> list:
+    """The controller's model written plainly with numpy vectors, three normal draws per step."""
+    o, rng = options, np.random.default_rng(options.seed)
+    pose, height, target_height = np.array([0.0, 0.0, 0.0]), 0.793, 0.793
+    velocity, noise, out = np.zeros(3), np.zeros(3), []
+    for command in commands:
+        target = np.zeros(3) if command is None else np.array([command.vx, command.vy, command.yaw_rate])
+        if command is not None:
+            target_height = command.height_m
+        limit = np.array([o.max_linear_accel, o.max_linear_accel, o.max_yaw_accel]) * dt
+        velocity = velocity + np.clip((target - velocity) * min(dt / o.time_constant_s, 1.0), -limit, limit)
+        sigma = (o.noise_fraction * np.abs(target) + o.noise_floor) if np.any(target != 0.0) else np.zeros(3)
+        decay = np.exp(-dt / o.noise_time_s)
+        noise = decay * noise + sigma * np.sqrt(1.0 - decay**2) * rng.standard_normal(3)
+        v = velocity + noise
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        pose = pose + dt * np.array([c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]])
+        dh = (target_height - height) * min(dt / o.time_constant_s, 1.0)
+        height += float(np.clip(dh, -o.max_height_rate * dt, o.max_height_rate * dt))
+        out.append((*pose.tolist(), height, *v.tolist()))
+    return out
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.lists(st.tuples(st.floats(-0.8, 1.2), st.floats(-0.5, 0.5),
+                                                     st.floats(-0.8, 0.8), st.floats(0.6, 0.8), st.booleans()),
+                                           min_size=6, max_size=8))
+def test_the_controller_is_its_model_to_the_last_bit(seed, segments):
+    """Scalar arithmetic and block-drawn noise (600-800 steps: two blocks of draws) reproduce the plain vector model."""
+    options = KinematicBaseOptions(seed=seed)
+    commands = [None if idle else BaseCommand(vx, vy, w, h) for vx, vy, w, h, idle in segments for _ in range(100)]
+    c = KinematicBaseController(options)
+    c.reset(START)
+    got = []
+    for command in commands:
+        c.update(command, 0.002)
+        state = c.state()
+        yaw = float(np.arctan2(state.T_world_pelvis.rotation.matrix[1, 0], state.T_world_pelvis.rotation.matrix[0, 0]))
+        got.append((c._pose[0], c._pose[1], c._pose[2], state.height_m, *state.velocity.tolist()))
+        assert yaw == pytest.approx(c._pose[2], abs=1e-12)
+    assert got == _reference_poses(options, commands, 0.002)

@@ -78,3 +78,12 @@ def test_translation_is_read_only() -> None:
     t = SE3.from_translation([1.0, 2.0, 3.0])
     with pytest.raises(ValueError):
         t.translation[0] = 0.0
+
+
+@given(poses(), poses())
+def test_composition_and_inverse_are_read_only_and_equal_to_the_checked_constructor(a: SE3, b: SE3) -> None:
+    composed = SE3(SO3(a.rotation.matrix @ b.rotation.matrix), a.rotation.matrix @ b.translation + a.translation)
+    inverse = SE3(SO3(a.rotation.matrix.T), -(a.rotation.matrix.T @ a.translation))
+    for fast, checked in ((a @ b, composed), (a.inverse(), inverse)):
+        assert not fast.translation.flags.writeable and not fast.rotation.matrix.flags.writeable
+        assert fast.as_matrix().tobytes() == checked.as_matrix().tobytes()

@@ -88,3 +88,15 @@ def test_the_chordal_mean_of_symmetric_turns_is_the_centre(R, angle):
 def test_tilt_is_blind_to_a_spin_about_z_and_measures_a_turn_about_x(r: SO3, spin: float, tilt: float) -> None:
     assert r.tilt_to(r @ SO3.from_rpy(0.0, 0.0, spin)) == pytest.approx(0.0, abs=1e-6)
     assert r.tilt_to(r @ SO3.from_rpy(tilt, 0.0, 0.0)) == pytest.approx(tilt, abs=1e-6)
+
+
+@given(st.one_of(st.floats(min_value=-7.0, max_value=7.0), st.floats(min_value=-1e-7, max_value=1e-7)))
+def test_about_z_is_from_rpy_to_the_last_bit(yaw: float) -> None:
+    assert SO3.about_z(yaw).matrix.tobytes() == SO3.from_rpy(0.0, 0.0, yaw).matrix.tobytes()
+
+
+@given(rotations(), rotations())
+def test_composition_and_inverse_give_read_only_rotations_equal_to_the_checked_constructor(a: SO3, b: SO3) -> None:
+    for fast, checked in ((a @ b, SO3(a.matrix @ b.matrix)), (a.inverse(), SO3(a.matrix.T))):
+        assert not fast.matrix.flags.writeable
+        assert fast.matrix.tobytes() == checked.matrix.tobytes()

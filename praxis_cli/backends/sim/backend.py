@@ -83,7 +83,8 @@ class MujocoSimBackend:
         self._index = SimIndex(self.model, self.task)
         self._tactile = FingertipTactile(self.model)
         self._base_writer = BaseWriter(self._index)
-        self._hand_slew = {side: _HandSlew(side, float(self.model.opt.timestep)) for side in Side}
+        dt = float(self.model.opt.timestep)
+        self._hand_slew = {side: _HandSlew(side, dt, self._index.actuator) for side in Side}
         self._steps_per_tick = max(1, round(CONTROL_DT_S / self.options.physics_timestep_s))
         self._reset()
 
@@ -96,14 +97,28 @@ class MujocoSimBackend:
         write_base(self.data, self._index, self._wbc.state())
         self._base_command = None
         self._hand_targets = {s: np.zeros(6) for s in Side}  # actuated joint targets [rad]
-        self._targets = {name: 0.0 for name in self._index.actuator}  # actuator name -> target [rad]
-        self._targets.update(standing_leg_posture(self._wbc.state().height_m))
+        self._hand_motors: dict[Side, np.ndarray] = {}  # the motor commands they come from
+        self._ctrl = np.zeros(self.model.nu)  # actuator targets [rad], in actuator id order
+        self._leg_height: float | None = None
+        self._hold_legs()
         for side in Side:
             for name, value in zip(arm_joints(side), self.options.initial_arm_q(side), strict=True):
-                self._targets[name] = value
+                self._ctrl[self._index.actuator[name]] = value
                 self.data.qpos[self._index.qpos[name]] = value
-        self.data.ctrl[:] = [self._targets[n] for n in self._index.actuator_names]
+        self.data.ctrl[:] = self._ctrl
         mujoco.mj_forward(self.model, self.data)
+
+    def _set_targets(self, targets: dict[str, float]) -> None:
+        """Actuator name -> target [rad] into the control vector."""
+        for name, value in targets.items():
+            self._ctrl[self._index.actuator[name]] = value
+
+    def _hold_legs(self) -> None:
+        """Leg targets for the controller's current pelvis height (recomputed when the height changes)."""
+        height = self._wbc.state().height_m
+        if height != self._leg_height:
+            self._leg_height = height
+            self._set_targets(standing_leg_posture(height))
 
     def close(self) -> None:
         """Release the renderer and the model (idempotent)."""
@@ -128,9 +143,11 @@ class MujocoSimBackend:
         """Clip ``command`` to the limits and queue it for the next tick; returns the clipped command."""
         self._require()
         sent = clip_command(command)
-        self._targets.update(body_targets(sent))
+        self._set_targets(body_targets(sent))
         for side, motors in sent.hand_motors.items():
-            self._hand_targets[side] = angles_from_motor_commands(side, motors)
+            if not np.array_equal(motors, self._hand_motors.get(side)):  # unchanged: the slew knows the array
+                self._hand_motors[side] = motors
+                self._hand_targets[side] = angles_from_motor_commands(side, motors)
         self._base_command = sent.base
         return sent
 
@@ -140,24 +157,25 @@ class MujocoSimBackend:
 
         self._require()
         m, d = self.model, self.data
-        self._targets.update(standing_leg_posture(self._wbc.state().height_m))
+        self._hold_legs()
+        kinematic = self._wbc.kinematic
         for _ in range(self._steps_per_tick):
             self._wbc.update(self._base_command, m.opt.timestep)
             base = self._wbc.state()
             self._slew_hands()
-            d.ctrl[:] = [self._targets[n] for n in self._index.actuator_names]
-            if self._wbc.kinematic:
+            d.ctrl[:] = self._ctrl
+            if kinematic:  # the base where the controller puts it; physics moves the rest
                 self._base_writer.write(d, base)
             mujoco.mj_step(m, d)
-            if self._wbc.kinematic:
-                self._base_writer.write(d, base)
+        if kinematic:  # each step's write before mj_step undoes the previous step's integration of the base
+            self._base_writer.write(d, base)
         mujoco.mj_forward(m, d)
         return float(d.time)
 
     def _slew_hands(self) -> None:
         """Move each Revo2 motor's joint target toward its command at the joint's velocity limit, one step."""
         for side in Side:
-            self._hand_slew[side].step(self._targets, self._hand_targets[side])
+            self._hand_slew[side].step(self._ctrl, self._hand_targets[side])
 
     def observe(self) -> Observation:
         """Joint states, hand motor positions, fingertip tactile and base odometry at the current tick."""
@@ -233,14 +251,19 @@ class MujocoSimBackend:
 class _HandSlew:
     """One hand's Revo2 joint targets [rad], moved toward their commands at the joints' velocity limits."""
 
-    def __init__(self, side: Side, dt: float) -> None:
-        """``dt``: the physics step [s] each :meth:`step` covers."""
-        self.names = motor_joint_names(side)
+    def __init__(self, side: Side, dt: float, actuator: dict[str, int]) -> None:
+        """``dt``: the physics step [s] each :meth:`step` covers; ``actuator``: name -> actuator id."""
+        names = motor_joint_names(side)
         ranges = joint_ranges()
-        self._limit = np.array([ranges[n].velocity for n in self.names]) * dt
+        self._limit = np.array([ranges[n].velocity for n in names]) * dt
+        self._ids = np.array([actuator[n] for n in names])
+        self._reached: np.ndarray | None = None  # the command the targets have reached
 
-    def step(self, targets: dict[str, float], command: np.ndarray) -> None:
-        """Move this hand's entries of ``targets`` toward ``command`` (6,) by one physics step at the limits."""
-        current = np.array([targets[n] for n in self.names])
-        step = np.clip(command - current, -self._limit, self._limit)
-        targets.update(zip(self.names, (current + step).tolist(), strict=True))
+    def step(self, ctrl: np.ndarray, command: np.ndarray) -> None:
+        """Move this hand's entries of ``ctrl`` toward ``command`` (6,) [rad] by one physics step at the limits."""
+        if command is self._reached:
+            return
+        current = ctrl[self._ids]
+        ctrl[self._ids] = target = current + np.clip(command - current, -self._limit, self._limit)
+        if np.array_equal(target, command):
+            self._reached = command

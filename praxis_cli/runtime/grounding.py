@@ -123,6 +123,9 @@ class KeyframeTargets:
         if (chosen is None or not chosen.result.clear) and released is not None:
             chosen, tried = self._retreat(chosen, tried, kf, released, side, q0)
         upright = self._upright_near(chosen, options, tried, attempt.hold(side), side, i, kf.step)
+        if upright is None and warm is not None and self._tipping_waypoint(chosen, options, schedule, side, i, attempt):
+            attempt.solved[side][i] = np.array(warm)
+            return ""
         if chosen is not None and upright is None:
             self._log_choice(chosen, side, i, kf.step, (side, anchor.object or ""), attempt)
             held = attempt.hold(side)
@@ -153,6 +156,28 @@ class KeyframeTargets:
         upright = [r for o, r in zip(options[:j], tried[:j], strict=True)
                    if not tips(options[0].T_robot_ee, o.T_robot_ee, held[1])]
         return self._near_reach(upright, side, i, step)
+
+    def _tipping_waypoint(self, chosen: _Chosen | None, options: list[_Option], schedule: Schedule, side: Side,
+                          i: int, attempt: AttemptState) -> bool:
+        """Whether keyframe i is a carry waypoint whose only reachable target tips the held object (logged).
+
+        The arm then stays at its previous keyframe for this one and goes on to the next: at Hand Over layout 16
+        the wrist's demonstrated path, the one target that converged at a waypoint of the carry to the tray,
+        turned the cup 87 deg in the hand while every upright target was 22-110 mm out of reach.
+        """
+        held = attempt.hold(side)
+        anchor = schedule.anchors[side][i]
+        if chosen is None or held is None or anchor.object != held[0]:
+            return False
+        if carry_destination(schedule.anchors[side], schedule.keyframes[side], i) is None:
+            return False
+        if not tips(options[0].T_robot_ee, chosen.option.T_robot_ee, held[1]):
+            return False
+        step = schedule.keyframes[side][i].step
+        self.loop.log.event(self.loop.t_s, "manipulation",
+                            f"{side} keyframe {i} ({step}) skipped: its one reachable target tips the {held[0]}, "
+                            "the arm stays at the keyframe before")
+        return True
 
     def _retreat(self, chosen: _Chosen | None, tried: list[IKResult], kf: Keyframe, released: Release, side: Side,
                  q0: np.ndarray) -> tuple[_Chosen | None, list[IKResult]]:

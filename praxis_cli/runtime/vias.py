@@ -44,6 +44,9 @@ knocked it 178 mm (the default layout); a Hand Over hand that had put the cup on
 it on the way up by the clearance model (layout 10)."""
 LEVEL_MIN = 0.3
 """Least horizontal part of the palm normal for a level withdrawal (a palm facing down rises straight)."""
+SLIDE_OUT_M = (0.03, 0.06, 0.09, 0.12)
+"""Level withdrawals [m] tried first, in order, by a hand that starts inside an object by the clearance model:
+the first that ends clear is taken (``ViaPlanner._sliding_out``)."""
 
 Objects = Mapping[str, tuple[SE3, ObjectBounds]]
 
@@ -153,6 +156,10 @@ class ViaPlanner:
         """
         T0 = self.kin.forward(q0, str(side))
         overs = [self.above(side, q1, lift) for lift in TRANSIT_LIFTS_M]
+        if need[0] + RISE_SLACK_M < 0.0:  # inside an object by the model: slide out level before rising
+            out = self._sliding_out(side, q0, q1, T0, objects, need, aux, overs)
+            if out is not None:
+                return out
         best, most = None, max(direct, -RISE_SLACK_M)
         for back in _withdrawals(T0):
             for qv in overs:
@@ -165,6 +172,27 @@ class ViaPlanner:
                 if legs > most:
                     best, most = (path, qv), legs
         return best
+
+    def _sliding_out(self, side: Side, q0: np.ndarray, q1: np.ndarray, T0: SE3, objects: Objects,
+                     need: tuple[float, float], aux: float, overs: list[np.ndarray | None]) -> tuple | None:
+        """The shortest level withdrawal of ``SLIDE_OUT_M`` that ends clear of every object, then up and over.
+
+        Hand Over's giving right hand, its thumb opposed along the palm normal and trapped between the cup and
+        the taking left hand, rose 3 cm back from the cup, still 1 mm inside it by the clearance model, and
+        lifted the cup 7 cm out of the left hand by the thumb (layout 30); 9 cm back it is 13 mm clear.
+        """
+        for back in _withdrawals(T0, SLIDE_OUT_M)[:-1]:
+            for qv in overs:
+                path = None if qv is None else self._exit_path(side, q0, T0, back, qv)
+                if path is None:
+                    continue
+                out = path[int(np.ceil(float(np.linalg.norm(back)) / RISE_STEP_M))]  # path[0] is q0
+                if (self._clearance(side, out, objects, aux) < 0.0
+                        or min(self._clearance(side, q, objects, aux) for q in path[1:]) < need[0]):
+                    continue
+                if self._route_clearance(side, (path[-1], qv, q1), objects, aux) >= need[1]:
+                    return path, qv
+        return None
 
     def _exit_path(self, side: Side, q0: np.ndarray, T0: SE3, back: np.ndarray, qv: np.ndarray) -> np.ndarray | None:
         """Joint path (m, 7) [rad] from ``q0``: the EE moved by ``back`` (3,) [m], then up to ``qv``'s EE height.
@@ -192,18 +220,18 @@ class ViaPlanner:
                    for a, b in zip(postures[:-1], postures[1:], strict=True))
 
 
-def _withdrawals(T_robot_ee: SE3) -> list[np.ndarray]:
+def _withdrawals(T_robot_ee: SE3, distances: tuple[float, ...] = WITHDRAW_M) -> list[np.ndarray]:
     """Displacements (3,) [m] an exit may start with, in order.
 
-    Level against the palm normal by each of ``WITHDRAW_M`` (not where the palm faces down: ``LEVEL_MIN``), then
-    none.
+    Level against the palm normal by each of ``distances`` [m] (not where the palm faces down: ``LEVEL_MIN``),
+    then none.
     """
     level = -T_robot_ee.rotation.as_matrix()[:, 2]
     level[2] = 0.0
     norm = float(np.linalg.norm(level))
-    backs = [level * (d / norm) for d in WITHDRAW_M] if norm >= LEVEL_MIN else []
+    backs = [level * (d / norm) for d in distances] if norm >= LEVEL_MIN else []
     return [*backs, np.zeros(3)]
 
 
-__all__ = ["ENTRY_LIFT_M", "FAR_M", "LEVEL_MIN", "RISE_SLACK_M", "RISE_STEP_M", "TRANSIT_CLEARANCE_M",
+__all__ = ["ENTRY_LIFT_M", "FAR_M", "LEVEL_MIN", "RISE_SLACK_M", "RISE_STEP_M", "SLIDE_OUT_M", "TRANSIT_CLEARANCE_M",
            "TRANSIT_LIFTS_M", "WAIT_LIFTS_M", "WITHDRAW_M", "ViaPlanner"]

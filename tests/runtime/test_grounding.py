@@ -247,3 +247,34 @@ def test_a_target_that_tips_the_held_object_yields_to_an_upright_one_just_out_of
         c = chosen(tipping)
         got = t._upright_near(c, [upright, tipping], [tried_first, c.result.ik], held, Side.LEFT, 18, "move to tray")
         assert got is taken, tilt_deg
+
+
+def test_a_carry_waypoint_whose_only_reachable_target_tips_the_held_object_is_skipped():
+    """Hand Over layout 16: at a waypoint of the carry to the tray only the wrist's path converged, turning the
+    cup 87 deg in the hand. Such a waypoint is skipped (logged); a 20 deg turn, a put-down on the tray and an
+    empty hand are not."""
+    from praxis_cli.runtime.held_targets import carry_destination
+
+    schedule = build_schedule(task_skill("hand_over"))
+    anchors, kfs = schedule.anchors[Side.LEFT], schedule.keyframes[Side.LEFT]
+    waypoint = next(j for j, a in enumerate(anchors) if a.object == "cup" and carry_destination(anchors, kfs, j))
+    put_down = next(j for j, a in enumerate(anchors) if a.object == "tray")
+    held = ("cup", SE3.from_translation((0.06, 0.0, 0.07)))
+    base = SE3.from_translation((0.3, 0.1, 0.2))
+
+    def options(tilt_deg: float) -> list[_Option]:
+        tilted = base @ SE3.from_rpy_xyz((np.deg2rad(tilt_deg), 0.0, 0.0), (0.0, 0.0, 0.0))
+        return [_Option(base, "", None), _Option(tilted, "the wrist's demonstrated path", None)]
+
+    def chosen(o: _Option) -> _Chosen:
+        return _Chosen(o, BranchResult(IKResult(True, np.zeros(7), 0.0, 0.0, 10, 1), False, True))
+
+    loop = _Loop()
+    t = KeyframeTargets(loop, RunConfig(), None, {})  # type: ignore[arg-type]
+    holding, empty = AttemptState(in_hand={Side.LEFT: held}), AttemptState()
+    for tilt_deg, i, attempt, skipped in ((87.0, waypoint, holding, True), (20.0, waypoint, holding, False),
+                                          (87.0, put_down, holding, False), (87.0, waypoint, empty, False)):
+        o = options(tilt_deg)
+        assert t._tipping_waypoint(chosen(o[1]), o, schedule, Side.LEFT, i, attempt) is skipped, (tilt_deg, i)
+    assert loop.log.events == [f"left keyframe {waypoint} ({kfs[waypoint].step}) skipped: its one reachable target "
+                               "tips the cup, the arm stays at the keyframe before"]

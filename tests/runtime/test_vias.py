@@ -9,9 +9,9 @@ from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
 from praxis_cli.runtime.vias import (
     RISE_SLACK_M,
     RISE_STEP_M,
+    SLIDE_OUT_M,
     TRANSIT_CLEARANCE_M,
     WAIT_LIFTS_M,
-    WITHDRAW_M,
     ViaPlanner,
     _withdrawals,
 )
@@ -108,9 +108,10 @@ def test_a_waiting_hand_beside_an_object_is_raised_clear_and_a_clear_one_is_left
 
 
 def test_a_hand_opened_round_a_cup_backs_out_level_then_rises():
-    """The scripted Pour Water release: the palm faces down and in, toward the cup it wrapped. The exit first
-    backs out level, against the palm normal's horizontal part (``WITHDRAW_M``), then rises vertically, never
-    nearer than it started, the hand's rotation kept."""
+    """The scripted Pour Water release: the palm faces down and in, toward the cup it wrapped, 22 mm inside it by
+    the clearance model. The exit first backs out level, against the palm normal's horizontal part, by the first
+    of ``SLIDE_OUT_M`` that ends clear of the cup, then rises vertically, never nearer than it started, the
+    hand's rotation kept."""
     kin = ArmKinematics()
     planner = ViaPlanner(kin, IKOptions())
     q_now, q_target, cup = _wrap_scene(kin)
@@ -120,9 +121,12 @@ def test_a_hand_opened_round_a_cup_backs_out_level_then_rises():
     route, _, name = planner.transit(Side.LEFT, q_now, q_target, cup, 0.0)
     assert name == "cup" and route is not None and route[0].ndim == 2
     moves = [kin.forward(q, "left").translation - T0.translation for q in route[0]]
-    out = int(np.ceil(WITHDRAW_M[0] / RISE_STEP_M))
+    clear = [hand_clearance(SE3.from_translation(b) @ T0, cup, "left")[0] >= 0.0
+             for b in _withdrawals(T0, SLIDE_OUT_M)[:-1]]
+    back = SLIDE_OUT_M[clear.index(True)]
+    out = int(np.ceil(back / RISE_STEP_M))
     for j in range(1, out + 1):  # level, away from where the palm faces (+y here) ...
-        assert np.allclose(moves[j], (0.0, WITHDRAW_M[0] * j / out, 0.0), atol=1e-3)
+        assert np.allclose(moves[j], (0.0, back * j / out, 0.0), atol=1e-3)
     for m in moves[out + 1:]:  # ... then straight up
         assert np.allclose(m[:2], moves[out][:2], atol=1e-3) and m[2] > 0.0
     assert np.linalg.norm(moves[-1][:2]) >= 0.02  # it left the cup sideways, not only up
@@ -151,3 +155,28 @@ def test_an_exit_that_cannot_keep_the_clearance_is_taken_only_if_it_beats_the_st
             monkeypatch.setattr(planner, "_route_clearance", lambda *args, legs=legs: legs)
             route = planner.transit(Side.LEFT, q_now, q_target, cup, 0.0)[0]
             assert (route is not None and route[0].ndim == 2) == taken, (direct, legs)
+
+
+def test_a_hand_inside_an_object_slides_out_level_until_clear_before_it_rises():
+    """Hand Over layout 30: the giving hand's thumb, opposed along the palm normal, lay between the cup and the
+    taking hand; 3 cm back it was still inside the cup by the clearance model and the rise lifted the cup out
+    of the other hand. A hand that starts inside an object now backs out level by the first of
+    ``SLIDE_OUT_M`` that ends clear (in this scene 3 cm ends inside: the old exit's), then rises."""
+    kin = ArmKinematics()
+    planner = ViaPlanner(kin, IKOptions())
+    palm_minus_y = SE3.from_rpy_xyz((np.radians(90.0), 0.0, 0.0), (0.0, 0.0, 0.0)).rotation
+    T0 = SE3(palm_minus_y, np.array((0.30, 0.25, 0.10)))
+    axis = T0 @ np.array((0.075, 0.0, 0.07))  # beside the opposed thumb, in front of the palm
+    cup = {"cup": (SE3.from_translation((axis[0], axis[1], 0.05)), ObjectBounds(0.0337, 0.0, 0.10))}
+    back = [hand_clearance(SE3.from_translation((0.0, d, 0.0)) @ T0, cup, "left", 1000.0)[0] for d in SLIDE_OUT_M]
+    first_clear = next(j for j, c in enumerate(back) if c >= 0.0)
+    assert first_clear >= 1
+    q_now = _solved(kin, T0)
+    q_target = _solved(kin, SE3(palm_minus_y, T0.translation + (0.0, 0.12, 0.15)))
+    route, _, name = planner.transit(Side.LEFT, q_now, q_target, cup, 1000.0)
+    assert name == "cup" and route is not None and route[0].ndim == 2
+    moves = [kin.forward(q, "left").translation - T0.translation for q in route[0]]
+    level = [m for m in moves if abs(m[2]) < 1e-3]
+    assert abs(level[-1][1] - SLIDE_OUT_M[first_clear]) < 1e-3 and all(abs(m[0]) < 1e-3 for m in level)
+    assert hand_clearance(kin.forward(route[0][len(level) - 1], "left"), cup, "left", 1000.0)[0] >= 0.0
+    assert all(m[2] > 0.0 for m in moves[len(level):])  # then straight up

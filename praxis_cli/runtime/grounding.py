@@ -29,6 +29,7 @@ from praxis_cli.runtime.held_targets import (
     put_down_key,
     record_put_down,
     through_held_object,
+    tipping_waypoint,
     tips,
     toward_destination,
 )
@@ -159,24 +160,18 @@ class KeyframeTargets:
 
     def _tipping_waypoint(self, chosen: _Chosen | None, options: list[_Option], schedule: Schedule, side: Side,
                           i: int, attempt: AttemptState) -> bool:
-        """Whether keyframe i is a carry waypoint whose only reachable target tips the held object (logged).
+        """Whether keyframe i is skipped as a carry waypoint that only tips (``held_targets.tipping_waypoint``).
 
-        The arm then stays at its previous keyframe for this one and goes on to the next: at Hand Over layout 16
-        the wrist's demonstrated path, the one target that converged at a waypoint of the carry to the tray,
-        turned the cup 87 deg in the hand while every upright target was 22-110 mm out of reach.
+        The arm then stays at its previous keyframe for this one and goes on to the next (logged).
         """
         held = attempt.hold(side)
-        anchor = schedule.anchors[side][i]
-        if chosen is None or held is None or anchor.object != held[0]:
+        if chosen is None or held is None or not tipping_waypoint(
+                schedule.anchors[side], schedule.keyframes[side], i, held, options[0].T_robot_ee,
+                chosen.option.T_robot_ee):
             return False
-        if carry_destination(schedule.anchors[side], schedule.keyframes[side], i) is None:
-            return False
-        if not tips(options[0].T_robot_ee, chosen.option.T_robot_ee, held[1]):
-            return False
-        step = schedule.keyframes[side][i].step
         self.loop.log.event(self.loop.t_s, "manipulation",
-                            f"{side} keyframe {i} ({step}) skipped: its one reachable target tips the {held[0]}, "
-                            "the arm stays at the keyframe before")
+                            f"{side} keyframe {i} ({schedule.keyframes[side][i].step}) skipped: its one reachable "
+                            f"target tips the {held[0]}, the arm stays at the keyframe before")
         return True
 
     def _retreat(self, chosen: _Chosen | None, tried: list[IKResult], kf: Keyframe, released: Release, side: Side,

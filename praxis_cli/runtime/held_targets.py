@@ -106,6 +106,20 @@ def tips(T_first: SE3, T_chosen: SE3, T_ee_held: SE3) -> bool:
     return held_tilt(T_first, T_chosen, T_ee_held) > HOLD_TILT_RAD
 
 
+def tipping_waypoint(anchors: list[Anchor], keyframes: list[Keyframe], i: int, held: tuple[str, SE3],
+                     T_first: SE3, T_chosen: SE3) -> bool:
+    """Whether keyframe ``i``, a waypoint of a carry of ``held``, is tipped by ``T_chosen`` (``tips``).
+
+    A carry waypoint is anchored on the held object and headed to another one (``carry_destination``);
+    ``T_first`` is the keyframe's first-choice EE target. At Hand Over layout 16 the wrist's demonstrated path,
+    the one target that converged at a waypoint of the carry to the tray, turned the cup 87 deg in the hand
+    while every upright target was 22-110 mm out of reach.
+    """
+    if anchors[i].object != held[0] or carry_destination(anchors, keyframes, i) is None:
+        return False
+    return tips(T_first, T_chosen, held[1])
+
+
 def put_down_offset(T_first: SE3, T_chosen: SE3, T_ee_held: SE3) -> np.ndarray | None:
     """How far (3,) [m], level, the EE target ``T_chosen`` puts the held object from where ``T_first`` would.
 
@@ -184,4 +198,4 @@ def toward_destination(T_centric: SE3, held: tuple[str, SE3], kf: Keyframe, T_de
 
 __all__ = ["HELD_SPINS_DEG", "HELD_TILT_SHARES", "PUT_DOWN_SHIFTS_M", "UPRIGHT_RAD", "carry_destination",
            "held_fallbacks", "held_tilt", "put_down_key", "put_down_offset", "record_put_down", "tips",
-           "implied_anchor", "through_held_object", "toward_destination"]
+           "implied_anchor", "through_held_object", "tipping_waypoint", "toward_destination"]

@@ -7,7 +7,7 @@ import pytest
 
 from praxis_cli.backends import MujocoSimBackend, SimOptions, scaled_intrinsics
 from praxis_cli.backends.limits import arm_joints, motor_joint_names
-from praxis_cli.errors import InvalidInputError
+from praxis_cli.errors import InvalidInputError, UnknownNameError
 from praxis_cli.geometry import Side
 from praxis_cli.recording import Intrinsics
 from praxis_cli.runtime.interface import BaseCommand, Command
@@ -204,3 +204,21 @@ def test_depth_reads_zero_outside_the_valid_range():
     with _sim(depth_range_m=(0.1, 0.9)) as b:
         depth = b.capture().depth_mm
     assert depth.max() <= 900 and np.count_nonzero(depth == 0) > 0
+
+
+def test_contact_forces_name_what_touches_an_object_and_how_hard():
+    """At rest the cup stands on the table with its weight; closed on, the right hand's fingertips press on it.
+    An unknown name is refused with the valid ones listed."""
+    waypoints = cup_grasp_waypoints(TASK.default_layout())
+    with _sim() as b:
+        hold(b, 0.5)
+        resting = b.contact_forces("cup")
+        cup = b.model.body("cup").id
+        weight = float(b.model.body_subtreemass[cup]) * 9.81
+        assert set(resting) == {TASK.fixture.name} and resting[TASK.fixture.name] == pytest.approx(weight, rel=0.05)
+        close_on_cup(b, waypoints)
+        held = b.contact_forces("cup")
+        fingertips = {n for n, f in held.items() if n.startswith("right_") and n.endswith("_distal_link") and f > 0.3}
+        assert len(fingertips) >= 2
+        with pytest.raises(UnknownNameError, match="valid: .*cup"):
+            b.contact_forces("mug")

@@ -23,12 +23,13 @@ from praxis_cli.backends.limits import (
     motor_positions_from_angles,
 )
 from praxis_cli.backends.sim.camera import HeadCameraRenderer
+from praxis_cli.backends.sim.contacts import contact_forces
 from praxis_cli.backends.sim.legs import standing_leg_posture
 from praxis_cli.backends.sim.options import SimOptions
 from praxis_cli.backends.sim.scene import HEAD_CAMERA, build_sim_spec
 from praxis_cli.backends.sim.state import BaseWriter, SimIndex, pelvis_pose, write_base
 from praxis_cli.backends.sim.tactile import FingertipTactile
-from praxis_cli.errors import BackendUnavailableError
+from praxis_cli.errors import BackendUnavailableError, UnknownNameError
 from praxis_cli.geometry import SE3, SO3, Side
 from praxis_cli.robots import FULL_JOINT_NAMES
 from praxis_cli.runtime.interface import (
@@ -240,6 +241,17 @@ class MujocoSimBackend:
             R = SO3.from_quat_wxyz(self.data.xquat[body])
             out[name] = T_pelvis_world @ SE3.from_rotation_translation(R, self.data.xpos[body])
         return out
+
+    def contact_forces(self, name: str) -> dict[str, float]:
+        """Body name -> normal force [N] on the task object or fixture ``name`` now (``contacts.contact_forces``).
+
+        Raises:
+            UnknownNameError: ``name`` is not a task object or the fixture (the message lists them).
+        """
+        self._require()
+        if name not in self._index.objects:
+            raise UnknownNameError("object", name, self._index.objects)
+        return contact_forces(self.model, self.data, self._index.objects[name])
 
     @property
     def time_s(self) -> float:

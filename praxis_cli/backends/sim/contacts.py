@@ -14,7 +14,8 @@ def contact_forces(model, data, body_id: int) -> dict[str, float]:  # noqa: ANN0
     """Body name -> summed normal force [N] of its contacts with body ``body_id`` at the current step.
 
     Args:
-        model, data: The compiled ``mujoco.MjModel`` and its ``MjData`` after ``mj_step`` or ``mj_forward``.
+        model: The compiled ``mujoco.MjModel``.
+        data: Its ``MjData``, after ``mj_step`` or ``mj_forward``.
         body_id: The body whose contacts are read.
     """
     import mujoco

@@ -12,6 +12,7 @@ waypoints as EE keyframes, ``tests/runtime/fakes.task_skill``), which measures t
 from __future__ import annotations
 
 import argparse
+import itertools
 import sys
 from dataclasses import replace
 from pathlib import Path
@@ -24,7 +25,7 @@ from praxis_cli.runtime.interface import BackendOptions
 from praxis_cli.runtime.result import average_length, format_table
 from praxis_cli.runtime.session import SessionOptions, run_skills, start_pose
 from praxis_cli.schema import load_skill
-from praxis_cli.tasks import get_task, random_layout
+from praxis_cli.tasks import get_task, layout_sequence
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from tests.runtime.fakes import task_skill  # noqa: E402
@@ -51,10 +52,8 @@ def main() -> None:
         base = _override(base, *item.split("=", 1))
     task = get_task(a.task)
     skill = task_skill(a.task) if a.skill == "scripted" else load_skill(a.skill)
-    rng, layout, results = np.random.default_rng(0), None, []
-    only = _trials(p, a.only, a.trials)
-    for trial in range(a.trials):
-        layout = random_layout(task, rng, layout)
+    results, only = [], _trials(p, a.only, a.trials)
+    for trial, layout in enumerate(itertools.islice(layout_sequence(task), a.trials)):
         if trial not in only:
             continue
         options = BackendOptions(seed=trial, start=start_pose(a.start_distance, a.approach, trial),

@@ -22,10 +22,15 @@ from praxis_cli.runtime.interface import BaseCommand, Command  # noqa: E402
 from praxis_cli.tasks import get_task  # noqa: E402
 
 
+def _turning() -> Command:
+    """Turn on the spot at 0.1 rad/s, right hand half closed: the loop every figure here is taken on."""
+    return Command({}, None, {Side.RIGHT: [500] * 6}, BaseCommand(0.0, 0.0, 0.1, 0.793))
+
+
 def physics_rate(task_name: str, seconds: float) -> tuple[float, float, float]:
     """(physics steps per second, real-time factor, ms per 50 Hz tick) with no rendering."""
     with MujocoSimBackend(get_task(task_name)) as sim:
-        command = Command({}, None, {Side.RIGHT: [500] * 6}, BaseCommand(0.0, 0.0, 0.1, 0.793))
+        command = _turning()
         ticks = round(seconds / 0.02)
         start = time.perf_counter()
         for _ in range(ticks):
@@ -54,7 +59,7 @@ def tick_split(task_name: str, seconds: float) -> tuple[float, float, float]:
         return call
 
     with MujocoSimBackend(get_task(task_name)) as sim:
-        command = Command({}, None, {Side.RIGHT: [500] * 6}, BaseCommand(0.0, 0.0, 0.1, 0.793))
+        command = _turning()
         ticks, ticking, observing = round(seconds / 0.02), 0.0, 0.0
         for name, fn in real.items():
             setattr(mujoco, name, timed(fn))

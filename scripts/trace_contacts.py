@@ -10,18 +10,21 @@ it prints the time, the object's position [m] (world) and the normal force [N] o
 from __future__ import annotations
 
 import argparse
+import itertools
 import os
+import sys
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 import numpy as np  # noqa: E402
 
 from praxis_cli import backends  # noqa: E402
+from praxis_cli.errors import PraxisError, UnknownNameError  # noqa: E402
 from praxis_cli.runtime.config import RunConfig  # noqa: E402
 from praxis_cli.runtime.interface import BackendOptions  # noqa: E402
 from praxis_cli.runtime.session import SessionOptions, run_skills, start_pose  # noqa: E402
 from praxis_cli.schema import load_skill  # noqa: E402
-from praxis_cli.tasks import get_task, random_layout  # noqa: E402
+from praxis_cli.tasks import get_task, layout_sequence  # noqa: E402
 
 
 class _Tracing:
@@ -65,9 +68,10 @@ def main() -> None:
     p.add_argument("--approach", default="straight")
     a = p.parse_args()
     task = get_task(a.task)
-    rng, layout = np.random.default_rng(0), None
-    for _ in range(a.trial + 1):
-        layout = random_layout(task, rng, layout)
+    names = [o.name for o in (*task.objects, task.fixture)]
+    if a.object not in names:  # before the run, not at the window
+        raise UnknownNameError("object", a.object, names)
+    layout = next(itertools.islice(layout_sequence(task), a.trial, None))
     options = BackendOptions(seed=a.trial, start=start_pose(a.start_distance, a.approach, a.trial))
     backend = _Tracing(backends.make_backend("sim", task, layout, options), a.object, (a.t0, a.t1), a.every)
     with backend:
@@ -77,4 +81,8 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except PraxisError as exc:  # bad input: one line and the error's exit code, no traceback
+        print(f"error: {exc}", file=sys.stderr)
+        raise SystemExit(int(exc.exit_code)) from None

@@ -12,7 +12,8 @@ then crosses over.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import functools
+from collections.abc import Iterator, Mapping
 
 import numpy as np
 
@@ -49,6 +50,8 @@ SLIDE_OUT_M = (0.03, 0.06, 0.09, 0.12)
 the first that ends clear is taken (``ViaPlanner._sliding_out``)."""
 
 Objects = Mapping[str, tuple[SE3, ObjectBounds]]
+_Exit = tuple[np.ndarray, np.ndarray, np.ndarray]
+"""A withdrawal (3,) [m], the exit's joint path (m, 7) [rad] and the via (7,) [rad] over the target."""
 
 
 class ViaPlanner:
@@ -111,8 +114,7 @@ class ViaPlanner:
         if route is None:
             at_start = self._clearance(side, q_now, objects, thumb_aux_units)
             if at_start < need:
-                route = self._rising(side, q_now, q_target, objects, (at_start - RISE_SLACK_M, need), thumb_aux_units,
-                                     clearance)
+                route = self._rising(side, q_now, q_target, objects, (at_start, need), thumb_aux_units, clearance)
         return route, clearance, name
 
     def _clearing(self, side: Side, q0: np.ndarray, q1: np.ndarray, objects: Objects, need: float,
@@ -142,9 +144,10 @@ class ViaPlanner:
         """An exit from ``q0``: out level (``_withdrawals``), straight up, then over ``q1`` and down to it.
 
         Each withdrawal is tried up to each height of ``TRANSIT_LIFTS_M`` over ``q1`` in turn. ``need`` is the
-        least clearance [m] of the exit, then of the other legs. Released beside a placed cup, the open hand's
-        joint-space segment up to its next keyframe turned the fingers 18 mm into it (Pour Water); so did every
-        route that started with a joint-space rise.
+        clearance [m] at ``q0`` and the least clearance of the other legs; the exit comes at most ``RISE_SLACK_M``
+        nearer than it started. One that starts inside an object slides out first (:meth:`_sliding_out`).
+        Released beside a placed cup, the open hand's joint-space segment up to its next keyframe turned the
+        fingers 18 mm into it (Pour Water); so did every route that started with a joint-space rise.
 
         Where no exit keeps ``need[1]`` on its later legs, the one that keeps most is taken if that is at most
         ``RISE_SLACK_M`` inside every object and beats ``direct`` [m], the clearance of the straight joint-space
@@ -154,44 +157,50 @@ class ViaPlanner:
         8 mm straight, went straight and dragged the cup out of the left hand (layout 11). (Taken with legs
         12 mm inside the tray, against -13 mm straight, an exit knocked the cup 348 mm.)
         """
+        at_start, legs_need = need
         T0 = self.kin.forward(q0, str(side))
-        overs = [self.above(side, q1, lift) for lift in TRANSIT_LIFTS_M]
-        if need[0] + RISE_SLACK_M < 0.0:  # inside an object by the model: slide out level before rising
-            out = self._sliding_out(side, q0, q1, T0, objects, need, aux, overs)
+        exits = functools.partial(self._exits, side, q0, T0, [self.above(side, q1, lift) for lift in TRANSIT_LIFTS_M],
+                                  objects, at_start - RISE_SLACK_M, aux)
+        if at_start < 0.0:  # inside an object by the model: slide out level before rising
+            out = self._sliding_out(side, q1, objects, legs_need, aux, exits(_withdrawals(T0, SLIDE_OUT_M)[:-1]))
             if out is not None:
                 return out
         best, most = None, max(direct, -RISE_SLACK_M)
-        for back in _withdrawals(T0):
-            for qv in overs:
-                path = None if qv is None else self._exit_path(side, q0, T0, back, qv)
-                if path is None or min(self._clearance(side, q, objects, aux) for q in path[1:]) < need[0]:
-                    continue
-                legs = self._route_clearance(side, (path[-1], qv, q1), objects, aux)
-                if legs >= need[1]:
-                    return path, qv
-                if legs > most:
-                    best, most = (path, qv), legs
+        for _, path, qv in exits(_withdrawals(T0)):
+            legs = self._route_clearance(side, (path[-1], qv, q1), objects, aux)
+            if legs >= legs_need:
+                return path, qv
+            if legs > most:
+                best, most = (path, qv), legs
         return best
 
-    def _sliding_out(self, side: Side, q0: np.ndarray, q1: np.ndarray, T0: SE3, objects: Objects,
-                     need: tuple[float, float], aux: float, overs: list[np.ndarray | None]) -> tuple | None:
-        """The shortest level withdrawal of ``SLIDE_OUT_M`` that ends clear of every object, then up and over.
+    def _exits(self, side: Side, q0: np.ndarray, T0: SE3, overs: list[np.ndarray | None], objects: Objects,
+               floor: float, aux: float, backs: list[np.ndarray]) -> Iterator[_Exit]:
+        """(withdrawal, exit path, via over the target) of each exit from ``q0`` that keeps ``floor`` [m], in order.
+
+        Each of ``backs`` with each of ``overs`` (via postures over the target; None where none was found).
+        """
+        for back in backs:
+            for qv in overs:
+                path = None if qv is None else self._exit_path(side, q0, T0, back, qv)
+                if path is not None and min(self._clearance(side, q, objects, aux) for q in path[1:]) >= floor:
+                    yield back, path, qv
+
+    def _sliding_out(self, side: Side, q1: np.ndarray, objects: Objects, legs_need: float, aux: float,
+                     exits: Iterator[_Exit]) -> tuple | None:
+        """The first of ``exits`` whose level withdrawal ends clear and whose legs keep ``legs_need`` [m].
+
+        ``exits`` withdraw by each of ``SLIDE_OUT_M`` in turn.
 
         Hand Over's giving right hand, its thumb opposed along the palm normal and trapped between the cup and
         the taking left hand, rose 3 cm back from the cup, still 1 mm inside it by the clearance model, and
         lifted the cup 7 cm out of the left hand by the thumb (layout 30); 9 cm back it is 13 mm clear.
         """
-        for back in _withdrawals(T0, SLIDE_OUT_M)[:-1]:
-            for qv in overs:
-                path = None if qv is None else self._exit_path(side, q0, T0, back, qv)
-                if path is None:
-                    continue
-                out = path[int(np.ceil(float(np.linalg.norm(back)) / RISE_STEP_M))]  # path[0] is q0
-                if (self._clearance(side, out, objects, aux) < 0.0
-                        or min(self._clearance(side, q, objects, aux) for q in path[1:]) < need[0]):
-                    continue
-                if self._route_clearance(side, (path[-1], qv, q1), objects, aux) >= need[1]:
-                    return path, qv
+        for back, path, qv in exits:
+            out = path[int(np.ceil(float(np.linalg.norm(back)) / RISE_STEP_M))]  # path[0] is q0
+            if (self._clearance(side, out, objects, aux) >= 0.0
+                    and self._route_clearance(side, (path[-1], qv, q1), objects, aux) >= legs_need):
+                return path, qv
         return None
 
     def _exit_path(self, side: Side, q0: np.ndarray, T0: SE3, back: np.ndarray, qv: np.ndarray) -> np.ndarray | None:

@@ -21,7 +21,7 @@ from praxis_cli.tasks.demo import (
     joint_value_at,
     object_poses_at,
 )
-from praxis_cli.tasks.layout import random_layout
+from praxis_cli.tasks.layout import layout_sequence, random_layout
 from praxis_cli.tasks.presets import GRIP, HOOK, OPEN, PINCH, POWER, PREGRASP, PRESETS, PRESS
 from praxis_cli.tasks.registry import TASK_NAMES, demo_script, get_task
 from praxis_cli.tasks.scene import ROBOT_PELVIS_IN_WORLD, build_scene
@@ -59,5 +59,6 @@ __all__ = [
     "hand_state_at",
     "joint_value_at",
     "object_poses_at",
+    "layout_sequence",
     "random_layout",
 ]

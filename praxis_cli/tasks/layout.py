@@ -10,6 +10,8 @@ marker stays in the head camera's view and faces it.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 
 from praxis_cli.errors import InvalidInputError
@@ -126,3 +128,14 @@ def random_layout(task: TaskDefinition, rng: np.random.Generator, previous: Layo
         ):
             return layout
     raise InvalidInputError(f"no valid random layout of {task.name} in {_MAX_TRIES} samples")
+
+
+def layout_sequence(task: TaskDefinition, seed: int = 0) -> Iterator[Layout]:
+    """The benchmark's trial layouts in order: each a :func:`random_layout` drawn against the one before.
+
+    Trial ``i`` of ``benchmarks/bench_run.py`` (and of anything else that draws from this) is item ``i``.
+    """
+    rng, layout = np.random.default_rng(seed), None
+    while True:
+        layout = random_layout(task, rng, layout)
+        yield layout

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
-from praxis_cli.tasks import TASK_NAMES, build_scene, get_task, random_layout
+from praxis_cli.tasks import TASK_NAMES, build_scene, get_task, layout_sequence, random_layout
 from praxis_cli.tasks.layout import MIN_SHIFT_M, MIN_TURN_DEG, markers_visible
 
 mujoco = pytest.importorskip("mujoco")
@@ -58,3 +60,18 @@ def test_scene_with_robot_attaches_the_g1_at_pelvis_height() -> None:
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     assert data.body("g1/pelvis").xpos == pytest.approx([0.0, 0.0, 0.793])
+
+
+def test_the_layout_sequence_draws_each_layout_against_the_one_before():
+    """Item i of ``layout_sequence`` is the bench's trial i: the chain of ``random_layout`` on one seeded rng."""
+    task = get_task("hand_over")
+    rng, previous, chain = np.random.default_rng(0), None, []
+    for _ in range(4):
+        previous = random_layout(task, rng, previous)
+        chain.append(previous)
+    drawn = list(itertools.islice(layout_sequence(task), 4))
+    def matrices(layouts: list) -> list:
+        return [{n: T.as_matrix().tolist() for n, T in lay.poses.items()} for lay in layouts]
+
+    assert matrices(drawn) == matrices(chain)
+    assert matrices([next(layout_sequence(task, seed=1))]) != matrices(drawn[:1])

@@ -21,6 +21,8 @@ HOLD_TOLERANCE_M = 0.05
 """A held object farther than this from where its measured grasp puts it is no longer held [m]."""
 HOLD_TILT_RAD = float(np.deg2rad(30.0))
 """... or with its z axis turned more than this from there (the verifier's failure bound on a carry) [rad]."""
+FALLEN_RAD = float(np.deg2rad(45.0))
+"""An object whose z axis lies this far from where the demonstration first saw it has fallen over [rad]."""
 
 
 @dataclass(frozen=True)
@@ -139,4 +141,17 @@ def holds_intact(state: AttemptState, schedule: Schedule, knot: int, T_robot_ee:
     return True
 
 
-__all__ = ["HOLD_TILT_RAD", "HOLD_TOLERANCE_M", "AttemptOutcome", "AttemptState", "holds_intact", "step_start"]
+def fallen_objects(first_seen: dict[str, SE3], estimate: dict[str, SE3]) -> dict[str, float]:
+    """Name -> tilt [rad] of each perceived object lying more than ``FALLEN_RAD`` from its demonstrated attitude.
+
+    ``first_seen``: each object's robot-frame pose where the demonstration first saw it; ``estimate``: the
+    perceived poses now. A skill restarted from its first keyframe re-grounds its grasps on objects standing as
+    demonstrated; it has no step that stands a fallen one up (Hand Over's cup, dropped on its side in a failed
+    hand-over, lay 13-24 cm out of reach of every grasp, and the three retries ended in 20 ms).
+    """
+    tilts = {n: first_seen[n].rotation.tilt_to(T.rotation) for n, T in estimate.items() if n in first_seen}
+    return {n: float(a) for n, a in tilts.items() if a > FALLEN_RAD}
+
+
+__all__ = ["FALLEN_RAD", "HOLD_TILT_RAD", "HOLD_TOLERANCE_M", "AttemptOutcome", "AttemptState", "fallen_objects",
+           "holds_intact", "step_start"]

@@ -14,9 +14,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from praxis_cli.geometry import Side
+from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics
 from praxis_cli.perception.objects.base import ObjectEstimate, ObjectPoseEstimator
+from praxis_cli.runtime.attempt import fallen_objects
 from praxis_cli.runtime.calibration import (
     CalibrationConfig,
     CalibrationPhase,
@@ -53,13 +54,19 @@ def task_objects(skills: Sequence[Skill]) -> tuple[str, ...]:
     return tuple(names)
 
 
-def demo_object_positions(skill: Skill) -> dict[str, np.ndarray]:
-    """Robot-frame position (3,) [m] of every object at its first appearance in the demonstration."""
-    first: dict[str, np.ndarray] = {}
+def demo_object_poses(skill: Skill) -> dict[str, SE3]:
+    """Robot-frame pose of every object at its first appearance in the demonstration."""
+    first: dict[str, SE3] = {}
     for kf in sorted([*skill.arms.left, *skill.arms.right], key=lambda kf: kf.t_s):
         for name, pose in kf.object_poses.items():
-            first.setdefault(name, np.asarray(pose.position_m, float))
+            if name not in first:
+                first[name] = pose.to_se3()
     return first
+
+
+def demo_object_positions(skill: Skill) -> dict[str, np.ndarray]:
+    """Robot-frame position (3,) [m] of every object at its first appearance in the demonstration."""
+    return {name: np.asarray(T.translation, float) for name, T in demo_object_poses(skill).items()}
 
 
 def demo_object_height(skill: Skill) -> float | None:
@@ -286,11 +293,13 @@ class Executor:
         t0 = self.loop.t_s
         outcome = best = runner.run(schedule, height)
         while outcome.failed_knot is not None and not outcome.abort and self.retries < self.config.max_retries:
-            self.retries += 1
             first = runner.restart_knot(schedule, outcome.failed_knot, self.config.retry_from)
             runner.release(schedule, first, height)
             self.loop.perception.reset()
             self.loop.fresh_estimate()
+            if first == 0 and self._fallen(skill):
+                break
+            self.retries += 1
             self._event("manipulation", f"retry {self.retries} from keyframe {first} ({schedule.knots[first].step}): "
                         f"{outcome.reason}", {"first_knot": first})
             outcome = runner.run(schedule, height, first)
@@ -312,6 +321,15 @@ class Executor:
             else:
                 rows.append(StepResult(step, 3, reached, reached, duration if reached else 0.0))
         return rows, outcome.reason if outcome.abort else ""
+
+    def _fallen(self, skill: Skill) -> bool:
+        """Whether an object the skill starts from has fallen over (``attempt.fallen_objects``; logged)."""
+        fallen = fallen_objects(demo_object_poses(skill), dict(self.loop.state.estimate.poses))
+        if fallen:
+            lying = ", ".join(f"the {name} lies {math.degrees(a):.0f} deg over" for name, a in fallen.items())
+            self._event("manipulation", f"no restart: {lying}; the skill has no step that stands it up",
+                        {"fallen_deg": {n: math.degrees(a) for n, a in fallen.items()}})
+        return bool(fallen)
 
     def _rest(self) -> None:
         """Back to the carry posture with open hands, within the limits."""
@@ -346,4 +364,5 @@ below the standing pelvis: with the hands level (wrist pitch 0) the palm reached
 onto Pour Water's bottle, knocking it over before manipulation began."""
 
 
-__all__ = ["READY_ARM_Q", "Executor", "demo_object_height", "demo_object_positions", "task_objects"]
+__all__ = ["READY_ARM_Q", "Executor", "demo_object_height", "demo_object_poses", "demo_object_positions",
+           "task_objects"]

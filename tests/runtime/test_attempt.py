@@ -1,8 +1,18 @@
 import numpy as np
 import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
 
 from praxis_cli.geometry import SE3, Side
-from praxis_cli.runtime.attempt import HOLD_TILT_RAD, HOLD_TOLERANCE_M, AttemptState, holds_intact, step_start
+from praxis_cli.runtime.attempt import (
+    FALLEN_RAD,
+    HOLD_TILT_RAD,
+    HOLD_TOLERANCE_M,
+    AttemptState,
+    fallen_objects,
+    holds_intact,
+    step_start,
+)
 from praxis_cli.runtime.schedule import build_schedule
 from tests.runtime.fakes import task_skill
 
@@ -50,3 +60,15 @@ def test_holds_intact_checks_the_held_object_is_where_the_grasp_puts_it(schedule
     assert not holds_intact(state, schedule, k, T_ee, {"cup": tipped})
     assert not holds_intact(AttemptState(), schedule, k, T_ee, {"cup": where})  # the hand never held it
     assert holds_intact(AttemptState(), schedule, 0, T_ee, {})  # nothing is held at the first knot
+
+
+@given(spin=st.floats(-np.pi, np.pi), tilt=st.floats(0.0, np.pi))
+def test_an_object_has_fallen_when_its_axis_turned_past_the_bound_whatever_its_spin(spin, tilt):
+    first = {"cup": SE3.from_rpy_xyz((0.0, 0.0, 0.3), (0.4, -0.2, 0.05))}
+    now = first["cup"] @ SE3.from_rpy_xyz((0.0, 0.0, spin), (0.0, 0.0, 0.0)) @ SE3.from_rpy_xyz((tilt, 0.0, 0.0),
+                                                                                                 (0.1, 0.0, 0.0))
+    assume(abs(tilt - FALLEN_RAD) > 1e-6)
+    fallen = fallen_objects(first, {"cup": now, "unknown": SE3.identity()})
+    assert set(fallen) == ({"cup"} if tilt > FALLEN_RAD else set())
+    if fallen:
+        assert fallen["cup"] == pytest.approx(tilt, abs=1e-6)

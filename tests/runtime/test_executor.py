@@ -355,3 +355,33 @@ def test_calibration_turns_the_robot_to_face_the_table_squarely_unless_told_not_
     yaw_off, texts_off = _turned_run(align=False)
     assert yaw_off == pytest.approx(8.0, abs=1.0)
     assert not any("turning to face it" in t for t in texts_off)
+
+
+def test_a_restart_is_not_tried_on_an_object_that_has_fallen_over():
+    task = get_task("hand_over")
+    backend = GraspingFake(task.default_layout().poses)
+    backend.connect()
+
+    class KnocksTheCupOver(ScriptedVerifier):
+        def verify(self, query):
+            decision = super().verify(query)
+            if decision.verdict is Verdict.FAILURE:  # the cup drops on its side, out of every hand's way
+                backend.attached.pop("cup", None)
+                lying = SE3.from_rpy_xyz((np.pi / 2, 0.0, 0.0), (0.3, 0.0, -0.05))
+                backend.world["cup"] = backend.world["cup"] @ lying
+            return decision
+
+    log = EventLog()
+    perception = OracleEstimator(backend.object_poses, EXACT)
+    config = RunConfig(navigate=False, calibrate=False)
+    result = Executor(backend, perception, TargetSeekingPlanner(), KnocksTheCupOver(fail_calls={2}), config,
+                      log=log).run([task_skill("hand_over")])
+    assert result.retries == 0 and not result.success
+    assert any(t.startswith("no restart: the cup lies 90 deg over") for t in log.texts)
+
+
+def test_a_failure_that_leaves_the_objects_standing_is_retried():
+    verifier = ScriptedVerifier(fail_calls={2})
+    log = EventLog()
+    result, _ = _run(verifier, RunConfig(navigate=False, calibrate=False), log=log)
+    assert result.retries >= 1 and not any(t.startswith("no restart") for t in log.texts)

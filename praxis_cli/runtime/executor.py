@@ -323,8 +323,15 @@ class Executor:
         return rows, outcome.reason if outcome.abort else ""
 
     def _fallen(self, skill: Skill) -> bool:
-        """Whether an object the skill starts from has fallen over (``attempt.fallen_objects``; logged)."""
-        fallen = fallen_objects(demo_object_poses(skill), dict(self.loop.state.estimate.poses))
+        """Whether an object the skill starts from has fallen over (``attempt.fallen_objects``; logged).
+
+        Confirmed on the next fresh estimate, so that one mistaken marker pose does not end the recovery.
+        """
+        first = demo_object_poses(skill)
+        fallen = fallen_objects(first, dict(self.loop.state.estimate.poses))
+        if fallen:
+            again = fallen_objects(first, dict(self.loop.fresh_estimate().poses))
+            fallen = {name: again[name] for name in fallen if name in again}
         if fallen:
             lying = ", ".join(f"the {name} lies {math.degrees(a):.0f} deg over" for name, a in fallen.items())
             self._event("manipulation", f"no restart: {lying}; the skill has no step that stands it up",

@@ -7,6 +7,8 @@ Usage: python benchmarks/bench_run.py SKILL.json --task hand_over [--trials 3] [
 
 ``scripted`` runs the task's own scripted demonstration at its default layout as the skill (its wrist
 waypoints as EE keyframes, ``tests/runtime/fakes.task_skill``), which measures the runtime apart from compile.
+The step table is the verifier's; after each trial the simulator's ground truth is checked for a task object
+fallen over (``attempt.fallen_objects``), and full successes that end so are counted as false.
 """
 
 from __future__ import annotations
@@ -20,7 +22,9 @@ from pathlib import Path
 import numpy as np
 
 from praxis_cli import backends
+from praxis_cli.runtime.attempt import fallen_objects
 from praxis_cli.runtime.config import RunConfig
+from praxis_cli.runtime.executor import demo_object_poses
 from praxis_cli.runtime.interface import BackendOptions
 from praxis_cli.runtime.result import average_length, format_table
 from praxis_cli.runtime.session import SessionOptions, run_skills, start_pose
@@ -52,7 +56,7 @@ def main() -> None:
         base = _override(base, *item.split("=", 1))
     task = get_task(a.task)
     skill = task_skill(a.task) if a.skill == "scripted" else load_skill(a.skill)
-    results, only = [], _trials(p, a.only, a.trials)
+    results, only, false_success = [], _trials(p, a.only, a.trials), 0
     for trial, layout in enumerate(itertools.islice(layout_sequence(task), a.trials)):
         if trial not in only:
             continue
@@ -62,10 +66,15 @@ def main() -> None:
         with backend:
             results.append(run_skills(backend, task, [skill], base,
                                       SessionOptions(perception=a.perception)))
+            fallen = fallen_objects(demo_object_poses(skill), backend.object_poses())
+        lying = ", ".join(f"the {n} lies {np.degrees(t):.0f} deg over" for n, t in fallen.items())
+        false_success += bool(results[-1].success and fallen)
         if a.details:
             failed = next((st for st in results[-1].steps if not st.success), None)
-            print(f"trial {trial}: " + ("all steps" if failed is None else f"{failed.name}: {failed.detail}"))
+            print(f"trial {trial}: " + ("all steps" if failed is None else f"{failed.name}: {failed.detail}")
+                  + (f" (simulator at the end: {lying})" if fallen else ""))
     print(format_table(results))
+    print(f"ground truth: {false_success} of the full successes end with an object fallen over (> 45 deg)")
     sim, wall = sum(r.sim_time_s for r in results), sum(r.wall_time_s for r in results)
     print(f"Avg. Len. {average_length(results):.2f}; real-time factor {sim / wall:.2f}x")
     med = np.median([r.compute_ms[0] for r in results])

@@ -101,6 +101,9 @@ class GeometricVerifierConfig:
         carry_fail_rad: ... by more than this: failure [rad].
         rest_ok_m: An object at rest within this of its grounded position: success [m].
         rest_fail_m: ... beyond this: failure [m].
+        rest_fail_rad: An object at rest whose z axis turned more than this from its grounded pose: failure, however
+            near (Hand Over's cup lying on the tray 15-31 mm from where it was put passed as "at rest" in 5 of 33
+            layouts) [rad].
         max_age_s: Older perception is uncertain [s].
     """
 
@@ -110,6 +113,7 @@ class GeometricVerifierConfig:
     carry_fail_rad: float = float(np.deg2rad(30.0))
     rest_ok_m: float = 0.04
     rest_fail_m: float = 0.08
+    rest_fail_rad: float = float(np.deg2rad(45.0))
     max_age_s: float = 0.5
 
     def as_dict(self) -> dict[str, object]:
@@ -140,6 +144,10 @@ class GeometricVerifier:
         if e.carried:
             return self._check_carried(query, e, T_now)
         error, _ = T_now.distance_to(e.T_robot_object)
+        tilt = e.T_robot_object.rotation.tilt_to(T_now.rotation)
+        if tilt > c.rest_fail_rad:
+            return Decision(Verdict.FAILURE, f"{e.object} at rest: {np.rad2deg(tilt):.0f} deg over from expected "
+                                             f"(fails > {np.rad2deg(c.rest_fail_rad):.0f} deg)")
         verdict = _grade(error, c.rest_ok_m, c.rest_fail_m)
         ok_mm = 1000 * c.rest_ok_m
         return Decision(verdict, f"{e.object} at rest: {1000 * error:.0f} mm from expected (ok <= {ok_mm:.0f} mm)")

@@ -67,3 +67,15 @@ def test_a_cup_tipped_while_grasped_fails_against_the_demonstrated_upright_cup()
     assert verdict(np.array([0.0, 0.0, 1.0])) is Verdict.FAILURE
     bottle_pour = T_cup.rotation.as_matrix()[:, 2]  # a demonstration tilted the same way (pouring)
     assert verdict(bottle_pour) is Verdict.SUCCESS
+
+
+@pytest.mark.parametrize(("tilt_deg", "verdict"), [(0.0, Verdict.SUCCESS), (30.0, Verdict.SUCCESS),
+                                                   (50.0, Verdict.FAILURE), (90.0, Verdict.FAILURE)])
+def test_a_cup_at_rest_fails_when_it_lies_over_however_near_it_stays(tilt_deg, verdict):
+    """15 mm from where it was put (well inside ``rest_ok_m``), tipped past ``rest_fail_rad`` it has fallen."""
+    e = Expectation(Side.LEFT, "cup", False, None, REST)
+    tipped = REST @ SE3.from_rpy_xyz((np.deg2rad(tilt_deg), 0.0, 0.0), (0.015, 0.0, 0.0))
+    q = VerifierQuery(0.0, "place cup", 3, (e,), {Side.LEFT: SE3.identity()}, {"cup": tipped}, {"cup": 0.0})
+    decision = GeometricVerifier().verify(q)
+    assert decision.verdict is verdict
+    assert ("deg over" in decision.reason) == (verdict is Verdict.FAILURE)

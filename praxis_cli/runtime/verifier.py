@@ -101,9 +101,10 @@ class GeometricVerifierConfig:
         carry_fail_rad: ... by more than this: failure [rad].
         rest_ok_m: An object at rest within this of its grounded position: success [m].
         rest_fail_m: ... beyond this: failure [m].
-        rest_fail_rad: An object at rest whose z axis turned more than this from its grounded pose: failure, however
-            near (Hand Over's cup lying on the tray 15-31 mm from where it was put passed as "at rest" in 5 of 33
-            layouts) [rad].
+        rest_fail_rad: An object at rest whose z axis lies more than this from the demonstrated one (or, without
+            it, from its grounded pose): failure, however near (Hand Over's cup lying on the tray 15-31 mm from
+            where it was put passed as "at rest" in 5 of 33 layouts; a keyframe grounded after the fall had the
+            lying cup as its reference) [rad].
         max_age_s: Older perception is uncertain [s].
     """
 
@@ -144,7 +145,8 @@ class GeometricVerifier:
         if e.carried:
             return self._check_carried(query, e, T_now)
         error, _ = T_now.distance_to(e.T_robot_object)
-        tilt = e.T_robot_object.rotation.tilt_to(T_now.rotation)
+        up = e.T_robot_object.rotation.as_matrix()[:, 2] if e.up_robot is None else np.asarray(e.up_robot, float)
+        tilt = _axis_angle(T_now, up)  # against the demonstration: the grounded pose may be after a fall
         if tilt > c.rest_fail_rad:
             return Decision(Verdict.FAILURE, f"{e.object} at rest: {np.rad2deg(tilt):.0f} deg over from expected "
                                              f"(fails > {np.rad2deg(c.rest_fail_rad):.0f} deg)")

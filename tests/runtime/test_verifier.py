@@ -79,3 +79,10 @@ def test_a_cup_at_rest_fails_when_it_lies_over_however_near_it_stays(tilt_deg, v
     decision = GeometricVerifier().verify(q)
     assert decision.verdict is verdict
     assert ("deg over" in decision.reason) == (verdict is Verdict.FAILURE)
+
+
+def test_a_cup_grounded_after_it_fell_still_fails_against_the_demonstrated_upright_cup():
+    lying = REST @ SE3.from_rpy_xyz((np.pi / 2, 0.0, 0.0), (0.0, 0.0, 0.0))
+    e = Expectation(Side.LEFT, "cup", False, None, lying, (0.0, 0.0, 1.0))
+    q = VerifierQuery(0.0, "place cup", 3, (e,), {Side.LEFT: SE3.identity()}, {"cup": lying}, {"cup": 0.0})
+    assert GeometricVerifier().verify(q).verdict is Verdict.FAILURE

@@ -57,6 +57,7 @@ def main() -> None:
     task = get_task(a.task)
     skill = task_skill(a.task) if a.skill == "scripted" else load_skill(a.skill)
     results, only, false_success = [], _trials(p, a.only, a.trials), 0
+    first_seen = demo_object_poses(skill)
     for trial, layout in enumerate(itertools.islice(layout_sequence(task), a.trials)):
         if trial not in only:
             continue
@@ -66,7 +67,7 @@ def main() -> None:
         with backend:
             results.append(run_skills(backend, task, [skill], base,
                                       SessionOptions(perception=a.perception)))
-            fallen = fallen_objects(demo_object_poses(skill), backend.object_poses())
+            fallen = fallen_objects(first_seen, backend.object_poses())
         lying = ", ".join(f"the {n} lies {np.degrees(t):.0f} deg over" for n, t in fallen.items())
         false_success += bool(results[-1].success and fallen)
         if a.details:

@@ -16,13 +16,12 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.runtime.schedule import Schedule
+from praxis_cli.runtime.verifier import FALLEN_RAD
 
 HOLD_TOLERANCE_M = 0.05
 """A held object farther than this from where its measured grasp puts it is no longer held [m]."""
 HOLD_TILT_RAD = float(np.deg2rad(30.0))
 """... or with its z axis turned more than this from there (the verifier's failure bound on a carry) [rad]."""
-FALLEN_RAD = float(np.deg2rad(45.0))
-"""An object whose z axis lies this far from where the demonstration first saw it has fallen over [rad]."""
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,9 @@ import numpy as np
 
 from praxis_cli.geometry import SE3, Side
 
+FALLEN_RAD = float(np.deg2rad(45.0))
+"""An object whose z axis lies this far from the attitude the demonstration had it in has fallen over [rad]."""
+
 
 class Verdict(enum.Enum):
     """The paper's psi in {1, 0, uncertain}."""
@@ -114,7 +117,7 @@ class GeometricVerifierConfig:
     carry_fail_rad: float = float(np.deg2rad(30.0))
     rest_ok_m: float = 0.04
     rest_fail_m: float = 0.08
-    rest_fail_rad: float = float(np.deg2rad(45.0))
+    rest_fail_rad: float = FALLEN_RAD
     max_age_s: float = 0.5
 
     def as_dict(self) -> dict[str, object]:
@@ -145,8 +148,7 @@ class GeometricVerifier:
         if e.carried:
             return self._check_carried(query, e, T_now)
         error, _ = T_now.distance_to(e.T_robot_object)
-        up = e.T_robot_object.rotation.as_matrix()[:, 2] if e.up_robot is None else np.asarray(e.up_robot, float)
-        tilt = _axis_angle(T_now, up)  # against the demonstration: the grounded pose may be after a fall
+        tilt = _axis_angle(T_now, _up(e, e.T_robot_object))  # the grounded pose may be after a fall
         if tilt > c.rest_fail_rad:
             return Decision(Verdict.FAILURE, f"{e.object} at rest: {np.rad2deg(tilt):.0f} deg over from expected "
                                              f"(fails > {np.rad2deg(c.rest_fail_rad):.0f} deg)")
@@ -163,8 +165,7 @@ class GeometricVerifier:
         c = self.config
         expected = query.T_robot_ee[e.side] @ e.T_ee_object
         error, _ = T_now.distance_to(expected)
-        up = expected.rotation.as_matrix()[:, 2] if e.up_robot is None else np.asarray(e.up_robot, float)
-        turn = _axis_angle(T_now, up)
+        turn = _axis_angle(T_now, _up(e, expected))
         what = f"{e.object} in {e.side} hand"
         from_rest = T_now.distance_to(e.T_robot_object)[0]
         hand_moved = expected.distance_to(e.T_robot_object)[0] > c.carry_ok_m
@@ -173,6 +174,11 @@ class GeometricVerifier:
         verdict = _worst(_grade(error, c.carry_ok_m, c.carry_fail_m), _grade(turn, c.carry_ok_rad, c.carry_fail_rad))
         return Decision(verdict, f"{what}: {1000 * error:.0f} mm / {np.rad2deg(turn):.0f} deg from expected "
                                  f"(ok <= {1000 * c.carry_ok_m:.0f} mm / {np.rad2deg(c.carry_ok_rad):.0f} deg)")
+
+
+def _up(e: Expectation, T_fallback: SE3) -> np.ndarray:
+    """The z axis (3,) an object of ``e`` should have: the demonstrated one, else ``T_fallback``'s."""
+    return T_fallback.rotation.as_matrix()[:, 2] if e.up_robot is None else np.asarray(e.up_robot, float)
 
 
 def _axis_angle(a: SE3, up: np.ndarray) -> float:
@@ -209,6 +215,7 @@ __all__ = [
     "AlwaysSucceeds",
     "Decision",
     "Expectation",
+    "FALLEN_RAD",
     "GeometricVerifier",
     "GeometricVerifierConfig",
     "Verdict",

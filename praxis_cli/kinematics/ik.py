@@ -198,6 +198,16 @@ class ArmKinematics:
         placement = data.oMf[fid]
         return SE3(SO3(placement.rotation), placement.translation)  # pinocchio keeps R orthonormal
 
+    def link_poses(self, q: np.ndarray, side: str, links: Sequence[str]) -> list[SE3]:
+        """``T_robot_link`` of each of ``links`` (link names of the description) at ``side``'s ``q`` (n,) [rad]."""
+        model, data = self._arm(side)[:2]
+        pin.framesForwardKinematics(model, data, np.asarray(q, dtype=float))
+        out = []
+        for name in links:
+            placement = data.oMf[model.getFrameId(name, pin.FrameType.BODY)]
+            out.append(SE3(SO3(placement.rotation), placement.translation))
+        return out
+
     def reach_margin(self, target_T_robot_ee: SE3, side: str) -> float:
         """How far [m] the target's wrist point lies inside the chain's reach (negative: provably unreachable).
 

@@ -9,13 +9,16 @@ frame (from the task's collision geoms); the open hand by points in its EE frame
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 
 import numpy as np
 
 from praxis_cli.geometry import SE3
 from praxis_cli.kinematics import ArmKinematics
-from praxis_cli.tasks.bounds import ObjectBounds, geom_extremes, object_bounds, outside_distance
+from praxis_cli.robots.assembly import g1_revo2_model
+from praxis_cli.robots.model import Box, Capsule
+from praxis_cli.tasks.bounds import ObjectBounds, geom_extremes, object_bounds, outside_distance, shape_distance
 
 HAND_POINT_RADIUS_M = 0.012
 """Padding of each hand point: about a finger's radius [m]."""
@@ -111,6 +114,58 @@ def segment_clearance(kin: ArmKinematics, side: str, q_from: np.ndarray, q_to: n
     return best, name
 
 
-__all__ = ["HAND_POINTS_EE", "HAND_POINT_RADIUS_M", "PALM_CENTRE_EE", "ObjectBounds", "geom_extremes",
-           "hand_clearance", "object_bounds", "palm_distance", "segment_clearance", "thumb_clearance",
-           "thumb_points", "thumb_sweep_dip"]
+FOREARM_LINKS = ("elbow_link", "wrist_roll_link", "wrist_pitch_link", "wrist_yaw_link")
+"""The links behind the hand (``{side}_`` + name) whose clearance from the objects a target is checked for."""
+
+
+@functools.lru_cache(maxsize=2)
+def forearm_spheres(side: str) -> tuple[tuple[str, np.ndarray, np.ndarray], ...]:
+    """Per :data:`FOREARM_LINKS` link of ``side``: its name, sphere centres (N, 3) in its frame [m], radii (N,) [m].
+
+    The spheres cover the link's collision capsules of the praxis description (centres along each axis no
+    further apart than half the radius: the capsule's surface lies within 3 % of the radius of their union)
+    and its spheres; boxes by their bounding sphere.
+    """
+    links = {link.name: link for link in g1_revo2_model().links}
+    out = []
+    for name in (f"{side}_{n}" for n in FOREARM_LINKS):
+        centres, radii = [], []
+        for p in links[name].collision:
+            if isinstance(p, Capsule):
+                a, b = np.asarray(p.a, float), np.asarray(p.b, float)
+                n = int(np.ceil(np.linalg.norm(b - a) / (0.5 * p.radius))) + 1
+                centres += list(a + np.linspace(0.0, 1.0, n)[:, None] * (b - a))
+                radii += [p.radius] * n
+            elif isinstance(p, Box):
+                centres.append(np.asarray(p.center, float))
+                radii.append(0.5 * float(np.linalg.norm(p.size)))
+            else:
+                centres.append(np.asarray(p.center, float))
+                radii.append(p.radius)
+        out.append((name, np.array(centres).reshape(-1, 3), np.array(radii)))
+    return tuple(out)
+
+
+def forearm_clearance(kin: ArmKinematics, side: str, q: np.ndarray,
+                      objects: Mapping[str, tuple[SE3, ObjectBounds]]) -> tuple[float, str]:
+    """Least distance [m] of ``side``'s forearm (:func:`forearm_spheres`) at ``q`` (7,) [rad] from ``objects``.
+
+    Measured to the objects' collision geoms where their bounds carry them (the walls of an open tray, not its
+    bounding cylinder), negative inside. Also returns which object ("" without objects).
+    """
+    spheres = forearm_spheres(str(side))
+    poses = kin.link_poses(q, str(side), [name for name, _, _ in spheres])
+    best, which = np.inf, ""
+    for obj, (T_robot_object, bounds) in objects.items():
+        T_object_robot = T_robot_object.inverse()
+        for T_robot_link, (_, centres, radii) in zip(poses, spheres, strict=True):
+            local = (T_object_robot @ T_robot_link) @ centres
+            d = float(np.min(shape_distance(local, bounds) - radii))
+            if d < best:
+                best, which = d, obj
+    return best, which
+
+
+__all__ = ["FOREARM_LINKS", "HAND_POINTS_EE", "HAND_POINT_RADIUS_M", "PALM_CENTRE_EE", "ObjectBounds",
+           "forearm_clearance", "forearm_spheres", "geom_extremes", "hand_clearance", "object_bounds", "palm_distance",
+           "segment_clearance", "thumb_clearance", "thumb_points", "thumb_sweep_dip"]

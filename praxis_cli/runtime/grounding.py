@@ -21,6 +21,7 @@ from praxis_cli.runtime.attempt import AttemptState, Release
 from praxis_cli.runtime.branches import BranchResult, ClearArmIK
 from praxis_cli.runtime.clearance import ObjectBounds
 from praxis_cli.runtime.config import RunConfig
+from praxis_cli.runtime.forearm import forearm_lift
 from praxis_cli.runtime.grasp_mapping import grasp_relation, mapped_target, opening_start
 from praxis_cli.runtime.held_targets import (
     carry_destination,
@@ -128,6 +129,7 @@ class KeyframeTargets:
             attempt.solved[side][i] = np.array(warm)
             return ""
         if chosen is not None and upright is None:
+            chosen = self._forearm_clear(chosen, side, i, kf.step, q0, attempt)
             self._log_choice(chosen, side, i, kf.step, (side, anchor.object or ""), attempt)
             held = attempt.hold(side)
             record_put_down(attempt.put_down_shifts, put_down_key(side, held, anchor), options[0].T_robot_ee,
@@ -140,6 +142,23 @@ class KeyframeTargets:
                     f"{1000 * first.position_error_m:.0f} mm / {np.rad2deg(first.rotation_error_rad):.0f} deg off")
         attempt.solved[side][i] = np.array(result.q)
         return ""
+
+    def _forearm_clear(self, chosen: _Chosen, side: Side, i: int, step: str, q0: np.ndarray,
+                       attempt: AttemptState) -> _Chosen:
+        """``chosen`` raised where the carrying arm's forearm cuts into another object (``forearm.forearm_lift``)."""
+        held = attempt.hold(side)
+        if held is None:
+            return chosen
+        poses = self.loop.state.estimate.poses
+        others = {n: (poses[n], b) for n, b in self.obstacles.items() if n != held[0] and n in poses}
+        lift = forearm_lift(self.kin, side, chosen.option.T_robot_ee, np.asarray(chosen.result.ik.q), others,
+                            lambda T: self.ik.solve(T, side, q0))
+        if lift is None:
+            return chosen
+        self.loop.log.event(self.loop.t_s, "manipulation",
+                            f"{side} keyframe {i} ({step}) raised {100 * lift.lift_m:.0f} cm: the wrist was "
+                            f"{-1000 * lift.before_m:.0f} mm into the {lift.obstacle}")
+        return _Chosen(chosen.option._replace(T_robot_ee=lift.T_robot_ee), lift.result)
 
     def _upright_near(self, chosen: _Chosen | None, options: list[_Option], tried: list[IKResult],
                       held: tuple[str, SE3] | None, side: Side, i: int, step: str) -> IKResult | None:

@@ -6,7 +6,7 @@ Compile (which hand holds a carried object, ``compile/held_hands.py``) and the r
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -23,12 +23,15 @@ class ObjectBounds:
         z_max_m: Highest point [m].
         round_about_z: The object is round about its z axis (``ObjectDef.round_about_z``): its perceived spin
             is not used for re-grounding (``regrounding.align_spin``).
+        geoms: The collision geoms it bounds, in the object frame (articulated parts at their joint's zero),
+            for :func:`shape_distance`; empty where only the cylinder is known.
     """
 
     radius_m: float
     z_min_m: float
     z_max_m: float
     round_about_z: bool = False
+    geoms: tuple[GeomDef, ...] = field(default=(), compare=False, repr=False)
 
 
 def geom_extremes(g: GeomDef) -> np.ndarray:
@@ -48,15 +51,14 @@ def object_bounds(task: TaskDefinition) -> dict[str, ObjectBounds]:
     """Object name -> its bounding cylinder, for every movable task object with collision geoms."""
     out = {}
     for obj in task.objects:
-        pts = [geom_extremes(g) for g in obj.geoms if g.collide]
+        geoms = [g for g in obj.geoms if g.collide]
         for part in obj.parts:  # at the joint's zero
-            R, t = part.T_object_part.rotation.as_matrix(), part.T_object_part.translation
-            pts += [geom_extremes(g) @ R.T + t for g in part.geoms if g.collide]
-        if not pts:
+            geoms += [replace(g, T_object_geom=part.T_object_part @ g.T_object_geom) for g in part.geoms if g.collide]
+        if not geoms:
             continue
-        pts = np.concatenate(pts)
+        pts = np.concatenate([geom_extremes(g) for g in geoms])
         out[obj.name] = ObjectBounds(float(np.hypot(pts[:, 0], pts[:, 1]).max()), float(pts[:, 2].min()),
-                                     float(pts[:, 2].max()), obj.round_about_z)
+                                     float(pts[:, 2].max()), obj.round_about_z, tuple(geoms))
     return out
 
 
@@ -68,4 +70,26 @@ def outside_distance(points_object: np.ndarray, b: ObjectBounds) -> np.ndarray:
     return np.where((radial > 0.0) | (vertical > 0.0), outside, np.maximum(radial, vertical))
 
 
-__all__ = ["ObjectBounds", "geom_extremes", "object_bounds", "outside_distance"]
+def geom_distance(points_object: np.ndarray, g: GeomDef) -> np.ndarray:
+    """(N,) signed distance [m] of points (N, 3) in the object frame from the geom ``g`` (negative inside)."""
+    local = (np.asarray(points_object, float) - g.T_object_geom.translation) @ g.T_object_geom.rotation.as_matrix()
+    if g.shape == "sphere":
+        return np.linalg.norm(local, axis=1) - g.size[0]
+    if g.shape == "capsule":
+        on_axis = np.clip(local[:, 2], -g.size[1], g.size[1])
+        return np.linalg.norm(local - on_axis[:, None] * np.array([0.0, 0.0, 1.0]), axis=1) - g.size[0]
+    if g.shape == "cylinder":
+        q = np.stack([np.hypot(local[:, 0], local[:, 1]) - g.size[0], np.abs(local[:, 2]) - g.size[1]], axis=1)
+    else:
+        q = np.abs(local) - np.asarray(g.size[:3], float)
+    return np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(q.max(axis=1), 0.0)
+
+
+def shape_distance(points_object: np.ndarray, b: ObjectBounds) -> np.ndarray:
+    """(N,) signed distance [m] of points (N, 3) in the object frame from its geoms, or its cylinder without them."""
+    if not b.geoms:
+        return outside_distance(points_object, b)
+    return np.min([geom_distance(points_object, g) for g in b.geoms], axis=0)
+
+
+__all__ = ["ObjectBounds", "geom_distance", "geom_extremes", "object_bounds", "outside_distance", "shape_distance"]

@@ -99,7 +99,8 @@ def unrolled(T_robot_ee: SE3, T_robot_object: SE3, bounds: ObjectBounds) -> SE3:
     about the line along its own x through the object's axis (the palm keeps its distance from the axis) to
     the palm normal square to the axis (:func:`upright_roll`), where the Revo2's wrap holds a cylinder; the
     smallest of ``UNROLL_STEPS_DEG`` that clears where the upright palm does not; unchanged when the open hand
-    already clears or no roll does. (The smallest clearing roll alone was the upright one for the scripted
+    already clears or no roll does. The rolled pose then goes back up the axis to the demonstrated height
+    (:func:`_kept_height`). (The smallest clearing roll alone was the upright one for the scripted
     and the recorded-track wraps, 45 and 60 deg; on Hand Over's MediaPipe left grasp, 6 deg off theirs, it
     was 20 deg, and the Revo2 fingers closed over the rim and lost the cup.)
     """
@@ -109,10 +110,29 @@ def unrolled(T_robot_ee: SE3, T_robot_object: SE3, bounds: ObjectBounds) -> SE3:
     rolls = ([] if upright is None else [upright]) + [np.deg2rad(d) for d in UNROLL_STEPS_DEG]
     axis_point = _axis_point(T_robot_ee, T_robot_object)
     for angle in rolls:
-        T = _rolled(T_robot_ee, angle, axis_point)
+        T = _kept_height(_rolled(T_robot_ee, angle, axis_point), T_robot_ee, T_robot_object, bounds)
         if _open_hand_clear(T, T_robot_object, bounds):
             return T
     return T_robot_ee
+
+
+def _kept_height(T_rolled: SE3, T_demo: SE3, T_robot_object: SE3, bounds: ObjectBounds) -> SE3:
+    """``T_rolled`` moved up the object's axis to ``T_demo``'s height on it, at most ``RIM_MARGIN_M`` below the top.
+
+    Never moved down. The roll swings the EE round the axis line, and a palm rolled up from over the rim comes
+    down the cup with it: Hand Over's left wrap (demonstrated 13-14 cm up the 14 cm cup) held it 5-8 cm up, the
+    wrist 3 cm behind the palm came as low, and putting the cup in the tray laid the wrist on the tray's 3 cm
+    wall (docs/RUNTIME.md, session 21).
+    """
+    a, o = T_robot_object.rotation.as_matrix()[:, 2], T_robot_object.translation
+    h_demo, h_rolled = (float(a @ (T.translation - o)) for T in (T_demo, T_rolled))
+    target = max(h_rolled, min(h_demo, bounds.z_max_m - RIM_MARGIN_M))
+    return SE3.from_rotation_translation(T_rolled.rotation, T_rolled.translation + a * (target - h_rolled))
+
+
+RIM_MARGIN_M = 0.045
+"""How far below an object's top a rolled wrap's EE may be raised [m]: half the Revo2 palm's width (3.9 cm)
+and a little, so that the palm stays on the object."""
 
 
 def upright_roll(T_robot_ee: SE3, T_robot_object: SE3) -> float | None:

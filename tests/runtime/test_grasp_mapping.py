@@ -6,9 +6,11 @@ import pytest
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.runtime.clearance import PALM_CENTRE_EE, object_bounds
 from praxis_cli.runtime.grasp_mapping import (
+    RIM_MARGIN_M,
     THUMB_OPPOSITION_UNITS,
     _axis_point,
     _open_hand_clear,
+    _rolled,
     grasp_episode,
     grasp_feedforward,
     is_wrap,
@@ -81,9 +83,26 @@ def test_a_tilted_palm_over_the_tall_bottle_is_rolled_until_the_hand_clears_it()
     U = unrolled(T, T_bottle, bounds)
     assert _open_hand_clear(U, T_bottle, bounds) and 0.0 < np.rad2deg(T.rotation.angle_to(U.rotation)) <= 45.0
     assert np.allclose(U.rotation.as_matrix()[:, 0], T.rotation.as_matrix()[:, 0])  # fingers still point forward
-    c = _axis_point(T, T_bottle)
-    palm = lambda P: P @ PALM_CENTRE_EE  # noqa: E731
-    assert np.linalg.norm(palm(U) - c) == pytest.approx(np.linalg.norm(palm(T) - c))
+    axis, c = T_bottle.rotation.as_matrix()[:, 2], _axis_point(T, T_bottle)
+    along = float(axis @ (U.translation - _rolled(T, upright_roll(T, T_bottle), c).translation))
+    palm = lambda P: P @ PALM_CENTRE_EE  # noqa: E731  the roll keeps the palm's distance from the axis point
+    assert np.linalg.norm(palm(U) - along * axis - c) == pytest.approx(np.linalg.norm(palm(T) - c))
+
+
+def test_a_rolled_wrap_goes_back_up_the_axis_to_its_demonstrated_height_below_the_rim():
+    """A wrap over the rim comes down the cup as it rolls upright; it goes back up to its demonstrated height, at
+    most RIM_MARGIN_M below the rim, and never down (Hand Over's MediaPipe left wrap held the cup 5-8 cm up)."""
+    T, T_cup, bounds = _mapped_side_grasp("hand_over", "cup", "side_left")
+    axis, o, top = T_cup.rotation.as_matrix()[:, 2], T_cup.translation, bounds.z_max_m - RIM_MARGIN_M
+    height = lambda P: float(axis @ (P.translation - o))  # noqa: E731
+    seen_capped = False
+    for drop in np.arange(0.0, 0.08, 0.01):  # the scripted wrap (15.5 cm up) moved down the cup
+        low = SE3.from_translation(-drop * axis) @ T
+        plain = _rolled(low, upright_roll(low, T_cup), _axis_point(low, T_cup))
+        assert not _open_hand_clear(low, T_cup, bounds) and height(plain) < height(low)
+        assert height(unrolled(low, T_cup, bounds)) == pytest.approx(max(height(plain), min(height(low), top)))
+        seen_capped |= height(plain) < top < height(low)
+    assert seen_capped
 
 
 @pytest.mark.parametrize("rpy_deg", [(-8, 0, 0), (-4, 0, 0), (0, 0, 0), (4, 0, 0), (8, 0, 0), (0, -4, 0), (0, 4, 0),

@@ -34,6 +34,8 @@ class RunConfig:
         rest_s: Minimum duration of the final move to the rest posture [s].
         grasp_settle_s: Longest hold after a demonstrated closure while the fingers close to contact [s].
         reach_height: Let calibration lower the pelvis until the skill's keyframes are reachable.
+        reach_margin_m: ... and this much further [m] (``reach.reach_drop``); 8 cm instead of 4 completed Hand
+            Over's placements at layouts 2, 4 and 12 and failed 6, 8 and 14 instead (docs/RUNTIME.md, session 21).
         straight_approach: Enter each grasp keyframe straight along the palm normal (``runtime/approach.py``).
         wrap_shift_m: How far back along ``{side}_ee`` x a wrap grasp's approach and closure keyframes go, so the
             object sits that much farther along the Revo2 fingers than in the human hand [m]
@@ -61,6 +63,7 @@ class RunConfig:
     rest_s: float = 1.5
     grasp_settle_s: float = 1.0
     reach_height: bool = True
+    reach_margin_m: float = 0.04
     straight_approach: bool = True
     wrap_shift_m: float = 0.04
     wrap_clearance_m: float = 0.0

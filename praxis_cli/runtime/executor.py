@@ -264,8 +264,8 @@ class Executor:
             feature = calibration_feature(demo_object_positions(skills[0]))
             choice = reach_drop(skills[0], self.kin, self.config.ik,
                                 lambda d: (x_ref(d) - feature.x, cfg.y_ref_m - feature.y),
-                                wrap_shift_m=self.config.wrap_shift_m, wrap_clearance_m=self.config.wrap_clearance_m,
-                                objects=self.obstacles)
+                                margin_m=self.config.reach_margin_m, wrap_shift_m=self.config.wrap_shift_m,
+                                wrap_clearance_m=self.config.wrap_clearance_m, objects=self.obstacles)
             drop = choice.drop_m
             self._event("calibration", f"pelvis {100 * drop:.0f} cm below the demonstrated height: {choice.reached}/"
                         f"{choice.total} anchored keyframes reachable ({choice.reached_at_zero} without)",

@@ -88,6 +88,10 @@ def mapped_target(T_demo: SE3, keyframes: list[Keyframe], i: int, shift_m: float
 
 UNROLL_STEPS_DEG = tuple(d for a in range(5, 65, 5) for d in (a, -a))
 """Rolls about the fingers' direction tried, in order, by :func:`unrolled` where the upright palm collides [deg]."""
+RIM_MARGIN_M = 0.045
+"""How far below an object's top a rolled wrap's EE may be raised [m]: half the Revo2 palm's width (3.9 cm)
+and a little, so that the palm stays on the object."""
+
 
 
 def unrolled(T_robot_ee: SE3, T_robot_object: SE3, bounds: ObjectBounds) -> SE3:
@@ -128,11 +132,6 @@ def _kept_height(T_rolled: SE3, T_demo: SE3, T_robot_object: SE3, bounds: Object
     h_demo, h_rolled = (float(a @ (T.translation - o)) for T in (T_demo, T_rolled))
     target = max(h_rolled, min(h_demo, bounds.z_max_m - RIM_MARGIN_M))
     return SE3.from_rotation_translation(T_rolled.rotation, T_rolled.translation + a * (target - h_rolled))
-
-
-RIM_MARGIN_M = 0.045
-"""How far below an object's top a rolled wrap's EE may be raised [m]: half the Revo2 palm's width (3.9 cm)
-and a little, so that the palm stays on the object."""
 
 
 def upright_roll(T_robot_ee: SE3, T_robot_object: SE3) -> float | None:

@@ -36,7 +36,7 @@ from praxis_cli.runtime.holds import HoldTracker
 from praxis_cli.runtime.interface import CONTROL_DT_S, BaseCommand, TactileReading
 from praxis_cli.runtime.loop import ControlLoop, arm_q
 from praxis_cli.runtime.schedule import CLOSED_SUM, Schedule
-from praxis_cli.runtime.tactile import TactileRegulator
+from praxis_cli.runtime.tactile import TactileRegulator, contacts
 from praxis_cli.runtime.thumb import thumb_blocked, turns_out_giving
 from praxis_cli.runtime.trajectory import JointLimits, plan_path
 from praxis_cli.runtime.verifier import Decision, Verdict, Verifier, VerifierQuery
@@ -397,8 +397,11 @@ class SkillRunner:
         T_ee = {s: self.kin.forward(arm_q(obs, s), str(s)) for s in Side}
         self.loop.log.ee(obs.t_s, T_ee)
         ages = {n: estimate.age(n, obs.t_s) for n in estimate.poses}
+        tau = self.config.tactile_config.tau_n
+        touching = ({s: int(np.sum(contacts(r.normal_force_n, tau))) for s, r in obs.tactile.items()}
+                    if self.config.tactile else {})
         return VerifierQuery(obs.t_s, schedule.knots[k].step, k, knot_expectations(schedule, k, attempt, estimate),
-                             T_ee, estimate.poses, ages)
+                             T_ee, estimate.poses, ages, touching)
 
 
 __all__ = ["SkillRunner"]

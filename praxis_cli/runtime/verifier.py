@@ -4,13 +4,15 @@ The paper uses a VLM (Qwen) comparing the current egocentric view with the demon
 the interface such a client implements. The built-in :class:`GeometricVerifier` compares perceived object
 poses with the demonstrated object-to-EE relation: an object the hand carries at this keyframe must sit
 where the demonstration had it relative to the EE; an object at rest must still be where it was grounded.
+An object the hand should carry but the camera does not see is judged by the hand's fingertips: held by fewer
+than ``min_grip_contacts`` of them, it is not in the hand.
 """
 
 from __future__ import annotations
 
 import enum
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from typing import Protocol
 
 import numpy as np
@@ -64,6 +66,8 @@ class VerifierQuery:
         T_robot_ee: Side -> current EE pose from the measured joints.
         perceived: Object name -> perceived ``T_robot_object`` now.
         ages_s: Object name -> age of that perception [s].
+        contacts: Side -> fingertips of that hand in contact now (normal force over the tactile regulator's
+            tau_n); empty where no tactile sensing is used.
     """
 
     t_s: float
@@ -73,6 +77,7 @@ class VerifierQuery:
     T_robot_ee: Mapping[Side, SE3]
     perceived: Mapping[str, SE3]
     ages_s: Mapping[str, float]
+    contacts: Mapping[Side, int] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -109,6 +114,10 @@ class GeometricVerifierConfig:
             where it was put passed as "at rest" in 5 of 33 layouts; a keyframe grounded after the fall had the
             lying cup as its reference) [rad].
         max_age_s: Older perception is uncertain [s].
+        min_grip_contacts: A carried object not perceived recently is uncertain while its hand touches something
+            with at least this many fingertips (the regulator's M), else a failure: with camera perception
+            Hand Over's cup, dropped at the hand-over onto the floor, was "not perceived recently" at every later
+            keyframe and the run advanced through all of them as a success (layout 2, session 21).
     """
 
     carry_ok_m: float = 0.05
@@ -119,6 +128,7 @@ class GeometricVerifierConfig:
     rest_fail_m: float = 0.08
     rest_fail_rad: float = FALLEN_RAD
     max_age_s: float = 0.5
+    min_grip_contacts: int = 2
 
     def as_dict(self) -> dict[str, object]:
         """The parameters as a JSON-ready dict."""
@@ -140,10 +150,19 @@ class GeometricVerifier:
                 return worst[0]
         return Decision(Verdict.SUCCESS, "; ".join(d.reason for d in decisions) or "nothing to check")
 
+    def _unseen(self, query: VerifierQuery, e: Expectation) -> Decision:
+        """An object not perceived recently: uncertain, or a failure where its hand does not hold anything."""
+        touching = query.contacts.get(e.side)
+        if not e.carried or touching is None or touching >= self.config.min_grip_contacts:
+            return Decision(Verdict.UNCERTAIN, f"{e.object} not perceived recently")
+        return Decision(Verdict.FAILURE, f"{e.object} not perceived recently and not in the {e.side} hand: "
+                                         f"{touching} fingertips in contact (a hold needs >= "
+                                         f"{self.config.min_grip_contacts})")
+
     def _check(self, query: VerifierQuery, e: Expectation) -> Decision:
         c = self.config
         if e.object not in query.perceived or query.ages_s.get(e.object, float("inf")) > c.max_age_s:
-            return Decision(Verdict.UNCERTAIN, f"{e.object} not perceived recently")
+            return self._unseen(query, e)
         T_now = query.perceived[e.object]
         if e.carried:
             return self._check_carried(query, e, T_now)

@@ -86,3 +86,19 @@ def test_a_cup_grounded_after_it_fell_still_fails_against_the_demonstrated_uprig
     e = Expectation(Side.LEFT, "cup", False, None, lying, (0.0, 0.0, 1.0))
     q = VerifierQuery(0.0, "place cup", 3, (e,), {Side.LEFT: SE3.identity()}, {"cup": lying}, {"cup": 0.0})
     assert GeometricVerifier().verify(q).verdict is Verdict.FAILURE
+
+
+@pytest.mark.parametrize("touching, carried, verdict", [
+    (0, True, Verdict.FAILURE), (1, True, Verdict.FAILURE), (2, True, Verdict.UNCERTAIN), (5, True, Verdict.UNCERTAIN),
+    (None, True, Verdict.UNCERTAIN), (0, False, Verdict.UNCERTAIN)])
+def test_an_unseen_carried_object_fails_only_where_its_hand_holds_nothing(touching, carried, verdict):
+    """Not perceived: uncertain while the hand touches with >= 2 fingertips (or without tactile sensing, or at rest),
+    a failure where the hand that should carry it holds nothing."""
+    e = Expectation(Side.LEFT, "cup", carried, T_EE_CUP, REST)
+    contacts = {} if touching is None else {Side.LEFT: touching, Side.RIGHT: 5}
+    q = VerifierQuery(0.0, "move to tray", 9, (e,), {Side.LEFT: _ee_at_rest(0.06)}, {}, {}, contacts)
+    decision = GeometricVerifier().verify(q)
+    assert decision.verdict is verdict
+    if verdict is Verdict.FAILURE:
+        assert decision.reason == (f"cup not perceived recently and not in the left hand: {touching} fingertips in "
+                                   "contact (a hold needs >= 2)")

@@ -114,6 +114,12 @@ def segment_clearance(kin: ArmKinematics, side: str, q_from: np.ndarray, q_to: n
     return best, name
 
 
+def posed(obstacles: Mapping[str, ObjectBounds], poses: Mapping[str, SE3],
+          without: str | None = None) -> dict[str, tuple[SE3, ObjectBounds]]:
+    """Object name -> (pose, bounds) of the ``obstacles`` that have a pose in ``poses``, except ``without``."""
+    return {n: (poses[n], b) for n, b in obstacles.items() if n in poses and n != without}
+
+
 FOREARM_LINKS = ("elbow_link", "wrist_roll_link", "wrist_pitch_link", "wrist_yaw_link")
 """The links behind the hand (``{side}_`` + name) whose clearance from the objects a target is checked for."""
 
@@ -168,4 +174,4 @@ def forearm_clearance(kin: ArmKinematics, side: str, q: np.ndarray,
 
 __all__ = ["FOREARM_LINKS", "HAND_POINTS_EE", "HAND_POINT_RADIUS_M", "PALM_CENTRE_EE", "ObjectBounds",
            "forearm_clearance", "forearm_spheres", "geom_extremes", "hand_clearance", "object_bounds", "palm_distance",
-           "segment_clearance", "thumb_clearance", "thumb_points", "thumb_sweep_dip"]
+           "posed", "segment_clearance", "thumb_clearance", "thumb_points", "thumb_sweep_dip"]

@@ -4,8 +4,9 @@ A person lowering a cup into a tray holds it high, wrist over the rim; the Revo2
 and lower (``grasp_mapping.unrolled``), with its fingers pitched up as the person's were, so the G1's wrist
 links (3 cm capsules behind the palm) come down onto the tray's 3 cm wall as the cup reaches the tray floor.
 In simulation Hand Over's left wrist lifted or pushed the tray at every failed placement of session 20
-(layouts 2, 4, 7, 12, 28, 30: 21-71 mm, then the cup fell). A target whose forearm (``clearance.forearm_clearance``,
-against the objects' collision geoms) cuts into an object the arm does not hold is raised by the least of
+(layouts 2, 4, 7, 12, 28, 30: moved 23-86 mm, then the cup fell). A target whose forearm
+(``clearance.forearm_clearance``, against the objects' collision geoms) cuts into an object the arm does not
+hold is raised by the least of
 ``FOREARM_LIFTS_M`` that takes it ``FOREARM_CLEARANCE_M`` clear; the object is then let go that much higher.
 """
 

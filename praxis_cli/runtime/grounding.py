@@ -19,7 +19,7 @@ from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics, IKResult
 from praxis_cli.runtime.attempt import AttemptState, Release
 from praxis_cli.runtime.branches import BranchResult, ClearArmIK
-from praxis_cli.runtime.clearance import ObjectBounds
+from praxis_cli.runtime.clearance import ObjectBounds, posed
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.forearm import forearm_lift
 from praxis_cli.runtime.grasp_mapping import grasp_relation, mapped_target, opening_start
@@ -149,8 +149,7 @@ class KeyframeTargets:
         held = attempt.hold(side)
         if held is None:
             return chosen
-        poses = self.loop.state.estimate.poses
-        others = {n: (poses[n], b) for n, b in self.obstacles.items() if n != held[0] and n in poses}
+        others = posed(self.obstacles, self.loop.state.estimate.poses, without=held[0])
         lift = forearm_lift(self.kin, side, chosen.option.T_robot_ee, np.asarray(chosen.result.ik.q), others,
                             lambda T: self.ik.solve(T, side, q0))
         if lift is None:

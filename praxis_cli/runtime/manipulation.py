@@ -27,7 +27,7 @@ from praxis_cli.runtime.approach import (
     joint_path,
 )
 from praxis_cli.runtime.attempt import AttemptOutcome, AttemptState, holds_intact, step_start
-from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance
+from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance, posed
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.expectations import knot_expectations
 from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, releasing
@@ -297,8 +297,7 @@ class SkillRunner:
         return vias
 
     def _obstacle_poses(self) -> dict[str, tuple[SE3, ObjectBounds]]:
-        poses = self.loop.state.estimate.poses
-        return {n: (poses[n], b) for n, b in self.obstacles.items() if n in poses}
+        return posed(self.obstacles, self.loop.state.estimate.poses)
 
     def _move(self, targets: dict[Side, np.ndarray], motors: dict[Side, np.ndarray], closed: dict[Side, bool],
               min_duration_s: float, height_m: float, paths: dict[Side, np.ndarray] | None = None) -> None:

@@ -23,7 +23,7 @@ from praxis_cli.runtime.interface import Backend, StartPose
 from praxis_cli.runtime.log import McapRunLog
 from praxis_cli.runtime.navigation import TargetSeekingPlanner
 from praxis_cli.runtime.result import RunResult
-from praxis_cli.runtime.verifier import GeometricVerifier
+from praxis_cli.runtime.verifier import GeometricVerifier, GeometricVerifierConfig
 from praxis_cli.schema import Skill
 from praxis_cli.tasks import TaskDefinition
 
@@ -91,13 +91,18 @@ def make_perception(backend: Backend, task: TaskDefinition, options: SessionOpti
     return camera, oracle or camera
 
 
+def _verifier(config: RunConfig) -> GeometricVerifier:
+    """The built-in verifier, an unseen carried object judged by the tactile regulator's M fingertips."""
+    return GeometricVerifier(GeometricVerifierConfig(min_grip_contacts=config.tactile_config.min_contacts))
+
+
 def run_skills(backend: Backend, task: TaskDefinition, skills: list[Skill], config: RunConfig,
                options: SessionOptions) -> RunResult:
     """Run ``skills`` on a connected backend with the built-in planner and verifier."""
     perception, nav = make_perception(backend, task, options, task_objects(skills))
     log = McapRunLog(options.log_path, options.log_camera_period_s) if options.log_path else None
     try:
-        executor = Executor(backend, perception, TargetSeekingPlanner(config.region), GeometricVerifier(), config,
+        executor = Executor(backend, perception, TargetSeekingPlanner(config.region), _verifier(config), config,
                             log, navigation_perception=nav, obstacles=object_bounds(task),
                             fixture=task.fixture)
         return executor.run(skills)

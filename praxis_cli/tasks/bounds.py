@@ -66,8 +66,12 @@ def outside_distance(points_object: np.ndarray, b: ObjectBounds) -> np.ndarray:
     """(N,) distance [m] of points (N, 3) in the object frame outside its cylinder (negative inside)."""
     radial = np.hypot(points_object[:, 0], points_object[:, 1]) - b.radius_m
     vertical = np.maximum(b.z_min_m - points_object[:, 2], points_object[:, 2] - b.z_max_m)
-    outside = np.hypot(np.maximum(radial, 0.0), np.maximum(vertical, 0.0))
-    return np.where((radial > 0.0) | (vertical > 0.0), outside, np.maximum(radial, vertical))
+    return _signed(np.stack([radial, vertical], axis=1))
+
+
+def _signed(q: np.ndarray) -> np.ndarray:
+    """(N,) signed distance from per-axis excesses (N, k) over a box-like shape's extents [m] (negative inside)."""
+    return np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(q.max(axis=1), 0.0)
 
 
 def geom_distance(points_object: np.ndarray, g: GeomDef) -> np.ndarray:
@@ -79,10 +83,9 @@ def geom_distance(points_object: np.ndarray, g: GeomDef) -> np.ndarray:
         on_axis = np.clip(local[:, 2], -g.size[1], g.size[1])
         return np.linalg.norm(local - on_axis[:, None] * np.array([0.0, 0.0, 1.0]), axis=1) - g.size[0]
     if g.shape == "cylinder":
-        q = np.stack([np.hypot(local[:, 0], local[:, 1]) - g.size[0], np.abs(local[:, 2]) - g.size[1]], axis=1)
-    else:
-        q = np.abs(local) - np.asarray(g.size[:3], float)
-    return np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(q.max(axis=1), 0.0)
+        return _signed(np.stack([np.hypot(local[:, 0], local[:, 1]) - g.size[0], np.abs(local[:, 2]) - g.size[1]],
+                                axis=1))
+    return _signed(np.abs(local) - np.asarray(g.size[:3], float))
 
 
 def shape_distance(points_object: np.ndarray, b: ObjectBounds) -> np.ndarray:

@@ -149,30 +149,44 @@ class ViaPlanner:
         Released beside a placed cup, the open hand's joint-space segment up to its next keyframe turned the
         fingers 18 mm into it (Pour Water); so did every route that started with a joint-space rise.
 
-        Where no exit keeps ``need[1]`` on its later legs, the one that keeps most is taken if that is at most
-        ``RISE_SLACK_M`` inside every object and beats ``direct`` [m], the clearance of the straight joint-space
-        segment: Hand Over's left, still 26 mm inside the cup it had put on the tray, went straight through it
-        (-30 mm) because the descent to its raised waiting pose, 30 mm clear, kept only 22-28 mm on every exit
-        (layout 5); the giving right hand, whose one exit (straight up) kept legs 2 mm inside the cup against
-        8 mm straight, went straight and dragged the cup out of the left hand (layout 11). (Taken with legs
-        12 mm inside the tray, against -13 mm straight, an exit knocked the cup 348 mm.)
+        Where no exit keeps ``need[1]`` on its later legs, the one whose rise and later legs keep most (the least
+        of the two) is taken if that is at most ``RISE_SLACK_M`` inside every object and beats ``direct`` [m], the
+        clearance of the straight joint-space segment: Hand Over's left, still 26 mm inside the cup it had put on
+        the tray, went straight through it (-30 mm) because the descent to its raised waiting pose, 30 mm clear,
+        kept only 22-28 mm on every exit (layout 5); the giving right hand, whose one exit (straight up) kept legs
+        2 mm inside the cup against 8 mm straight, went straight and dragged the cup out of the left hand (layout
+        11). (Taken with legs 12 mm inside the tray, against -13 mm straight, an exit knocked the cup 348 mm.)
+        Judged by its later legs alone, the first withdrawal that kept most won the ties: Hand Over's giving hand
+        backed 3 cm out, its opposed thumb still 1 mm from the cup by the model (in contact in the simulator),
+        and rising lifted the 12 g cup 6 cm out of the left hand (layout 11); 6 cm straight away from the cup
+        its rise starts 31 mm clear. Besides the withdrawals against the palm normal, the exits back straight
+        away from the nearest object's axis (``_away``): the palm of a hand that has let go faces the object
+        only roughly, and the thumb it holds opposed reaches 9.7 cm out of it.
         """
         at_start, legs_need = need
         T0 = self.kin.forward(q0, str(side))
         exits = functools.partial(self._exits, side, q0, T0, [self.above(side, q1, lift) for lift in TRANSIT_LIFTS_M],
                                   objects, at_start - RISE_SLACK_M, aux)
+        away = _away(T0, objects, side, aux)
         if at_start < 0.0:  # inside an object by the model: slide out level before rising
-            out = self._sliding_out(side, q1, objects, legs_need, aux, exits(_withdrawals(T0, SLIDE_OUT_M)[:-1]))
+            out = self._sliding_out(side, q1, objects, legs_need, aux,
+                                    exits(_withdrawals(T0, SLIDE_OUT_M)[:-1] + away))
             if out is not None:
                 return out
         best, most = None, max(direct, -RISE_SLACK_M)
-        for _, path, qv in exits(_withdrawals(T0)):
+        for back, path, qv in exits(_withdrawals(T0) + away):
             legs = self._route_clearance(side, (path[-1], qv, q1), objects, aux)
             if legs >= legs_need:
                 return path, qv
-            if legs > most:
-                best, most = (path, qv), legs
+            kept = min(legs, self._rise_clearance(side, path, back, objects, aux))
+            if kept > most:
+                best, most = (path, qv), kept
         return best
+
+    def _rise_clearance(self, side: Side, path: np.ndarray, back: np.ndarray, objects: Objects, aux: float) -> float:
+        """Least clearance [m] of the open hand on an exit ``path`` (m, 7) from where its withdrawal ``back`` ends."""
+        start = int(np.ceil(float(np.linalg.norm(back)) / RISE_STEP_M))  # path[0] is q0
+        return min(self._clearance(side, q, objects, aux) for q in path[start:])
 
     def _exits(self, side: Side, q0: np.ndarray, T0: SE3, overs: list[np.ndarray | None], objects: Objects,
                floor: float, aux: float, backs: list[np.ndarray]) -> Iterator[_Exit]:
@@ -190,7 +204,8 @@ class ViaPlanner:
                      exits: Iterator[_Exit]) -> tuple | None:
         """The first of ``exits`` whose level withdrawal ends clear and whose legs keep ``legs_need`` [m].
 
-        ``exits`` withdraw by each of ``SLIDE_OUT_M`` in turn.
+        ``exits`` withdraw by each of ``SLIDE_OUT_M`` in turn, against the palm normal, then straight away from
+        the nearest object.
 
         Hand Over's giving right hand, its thumb opposed along the palm normal and trapped between the cup and
         the taking left hand, rose 3 cm back from the cup, still 1 mm inside it by the clearance model, and
@@ -227,6 +242,21 @@ class ViaPlanner:
         """Least clearance [m] of the open hand along the joint-space legs between consecutive ``postures``."""
         return min(segment_clearance(self.kin, str(side), a, b, objects, thumb_aux_units=aux)[0]
                    for a, b in zip(postures[:-1], postures[1:], strict=True))
+
+
+def _away(T_robot_ee: SE3, objects: Objects, side: Side, aux: float,
+          distances: tuple[float, ...] = SLIDE_OUT_M) -> list[np.ndarray]:
+    """Level displacements (3,) [m] straight away from the axis of the object nearest the open hand.
+
+    By each of ``distances`` [m]; none where the EE is over that axis.
+    """
+    if not objects:
+        return []
+    name = hand_clearance(T_robot_ee, objects, str(side), aux)[1]
+    away = T_robot_ee.translation - objects[name][0].translation
+    away[2] = 0.0
+    norm = float(np.linalg.norm(away))
+    return [away * (d / norm) for d in distances] if norm > 1e-6 else []
 
 
 def _withdrawals(T_robot_ee: SE3, distances: tuple[float, ...] = WITHDRAW_M) -> list[np.ndarray]:

@@ -1,6 +1,7 @@
 """Empty-hand transits: the routes over a target keep clear of the objects, as far as their own ends allow."""
 
 import numpy as np
+import pytest
 
 from praxis_cli.geometry import SE3, Side
 from praxis_cli.kinematics import ArmKinematics, IKOptions
@@ -12,7 +13,9 @@ from praxis_cli.runtime.vias import (
     SLIDE_OUT_M,
     TRANSIT_CLEARANCE_M,
     WAIT_LIFTS_M,
+    WITHDRAW_M,
     ViaPlanner,
+    _away,
     _withdrawals,
 )
 
@@ -180,3 +183,46 @@ def test_a_hand_inside_an_object_slides_out_level_until_clear_before_it_rises():
     assert abs(level[-1][1] - SLIDE_OUT_M[first_clear]) < 1e-3 and all(abs(m[0]) < 1e-3 for m in level)
     assert hand_clearance(kin.forward(route[0][len(level) - 1], "left"), cup, "left", 1000.0)[0] >= 0.0
     assert all(m[2] > 0.0 for m in moves[len(level):])  # then straight up
+
+
+def _thumb_beside_cup(kin: ArmKinematics) -> tuple[SE3, dict[str, tuple[SE3, ObjectBounds]]]:
+    """The left palm facing -y, its thumb opposed, a cup in front of the palm toward the fingertips."""
+    palm_minus_y = SE3.from_rpy_xyz((np.radians(90.0), 0.0, 0.0), (0.0, 0.0, 0.0)).rotation
+    T0 = SE3(palm_minus_y, np.array((0.30, 0.25, 0.10)))
+    axis = T0 @ np.array((0.075, 0.0, 0.07))
+    return T0, {"cup": (SE3.from_translation((axis[0], axis[1], 0.05)), ObjectBounds(0.0337, 0.0, 0.10))}
+
+
+def test_the_away_withdrawals_lead_level_and_straight_from_the_nearest_axis():
+    kin = ArmKinematics()
+    T0, cup = _thumb_beside_cup(kin)
+    backs = _away(T0, cup, Side.LEFT, 1000.0)
+    radial = T0.translation[:2] - cup["cup"][0].translation[:2]
+    assert [float(np.linalg.norm(b)) for b in backs] == pytest.approx(list(SLIDE_OUT_M))
+    for b in backs:
+        assert b[2] == 0.0 and abs(b[0] * radial[1] - b[1] * radial[0]) < 1e-9 and b[:2] @ radial > 0.0
+    over = {"cup": (SE3.from_translation((*T0.translation[:2], 0.0)), ObjectBounds(0.03, 0.0, 0.05))}
+    assert _away(T0, over, Side.LEFT, 1000.0) == [] and _away(T0, {}, Side.LEFT, 1000.0) == []
+
+
+def test_where_no_exit_keeps_the_clearance_the_one_whose_rise_keeps_most_is_taken(monkeypatch):
+    """Hand Over layout 11: every exit's later legs kept 25-27 mm against the 30 mm needed, and the first of the
+    tied ones, 3 cm back against the palm normal, rose with the opposed thumb on the cup and lifted it out of
+    the other hand. The exit taken is the one whose rise keeps most (its legs being alike); in this scene the
+    rise after 3 cm back starts inside the cup by the model."""
+    kin = ArmKinematics()
+    planner = ViaPlanner(kin, IKOptions())
+    T0, cup = _thumb_beside_cup(kin)
+    assert hand_clearance(SE3.from_translation((0.0, 0.03, 0.0)) @ T0, cup, "left", 1000.0)[0] < 0.0
+    q_now = _solved(kin, T0)
+    q_target = _solved(kin, SE3(T0.rotation, T0.translation + (0.0, 0.12, 0.15)))
+    monkeypatch.setattr(vias, "segment_clearance", lambda *args, **kw: (-0.02, "cup"))
+    monkeypatch.setattr(planner, "_route_clearance", lambda *args: 0.027)
+    route, _, name = planner.transit(Side.LEFT, q_now, q_target, cup, 1000.0)
+    assert name == "cup" and route is not None and route[0].ndim == 2
+    moves = [kin.forward(q, "left").translation - T0.translation for q in route[0]]
+    level = next(j for j, m in enumerate(moves) if m[2] > 1e-3) - 1  # the last posture of the withdrawal
+    rise = min(hand_clearance(kin.forward(q, "left"), cup, "left", 1000.0)[0] for q in route[0][level:])
+    starts = [hand_clearance(SE3.from_translation(b) @ T0, cup, "left", 1000.0)[0]
+              for b in _withdrawals(T0, WITHDRAW_M) + _away(T0, cup, Side.LEFT, 1000.0)]
+    assert rise >= min(0.027, max(starts)) - 2e-3 and rise > 0.01

@@ -91,7 +91,7 @@ def make_perception(backend: Backend, task: TaskDefinition, options: SessionOpti
     return camera, oracle or camera
 
 
-def _verifier(config: RunConfig) -> GeometricVerifier:
+def builtin_verifier(config: RunConfig) -> GeometricVerifier:
     """The built-in verifier, an unseen carried object judged by the tactile regulator's M fingertips."""
     return GeometricVerifier(GeometricVerifierConfig(min_grip_contacts=config.tactile_config.min_contacts))
 
@@ -102,8 +102,8 @@ def run_skills(backend: Backend, task: TaskDefinition, skills: list[Skill], conf
     perception, nav = make_perception(backend, task, options, task_objects(skills))
     log = McapRunLog(options.log_path, options.log_camera_period_s) if options.log_path else None
     try:
-        executor = Executor(backend, perception, TargetSeekingPlanner(config.region), _verifier(config), config,
-                            log, navigation_perception=nav, obstacles=object_bounds(task),
+        executor = Executor(backend, perception, TargetSeekingPlanner(config.region), builtin_verifier(config),
+                            config, log, navigation_perception=nav, obstacles=object_bounds(task),
                             fixture=task.fixture)
         return executor.run(skills)
     finally:
@@ -111,5 +111,5 @@ def run_skills(backend: Backend, task: TaskDefinition, skills: list[Skill], conf
             log.close()
 
 
-__all__ = ["APPROACH_NAMES", "PERCEPTION_NAMES", "SessionOptions", "make_perception", "marker_specs",
-           "run_skills", "start_pose"]
+__all__ = ["APPROACH_NAMES", "PERCEPTION_NAMES", "SessionOptions", "builtin_verifier", "make_perception",
+           "marker_specs", "run_skills", "start_pose"]

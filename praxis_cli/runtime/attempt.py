@@ -66,9 +66,10 @@ class AttemptState:
     Attributes:
         grounded: (side, keyframe index) -> the object pose that keyframe was re-grounded on.
         solved: Side -> keyframe index -> its IK solution (7,) [rad].
-        waits: Side -> keyframe index -> the robot's pre-grasp (7,) [rad] that replaced that keyframe's target
-            (``SkillRunner._use_robot_pregrasps``): the arm waits there until its approach (warm starts:
-            ``schedule.held_over``).
+        waits: Side -> keyframe index -> the posture (7,) [rad] that replaced that keyframe's target: the
+            robot's pre-grasp (``SkillRunner._use_robot_pregrasps``; the arm waits there until its approach, warm
+            starts: ``schedule.held_over``), or where a hand done with the objects waits clear of them
+            (``ViaPlanner.waiting``).
         in_hand: Side -> (object, measured ``T_ee_object``) of what that hand holds now (set after its closure).
         releasing: Side -> the last hold of a hand that opens on its way to the next knot: that knot's target
             keeps the object where the grasp holds it (the hand lets go in place, as demonstrated).

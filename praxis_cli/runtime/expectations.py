@@ -1,6 +1,11 @@
-"""What the verifier checks at a knot: each arm's object, where it should be, from the schedule and the attempt."""
+"""What the verifier checks at a knot, from the schedule and the attempt.
+
+Each arm's object and where it should be; how every object no hand holds should stand.
+"""
 
 from __future__ import annotations
+
+import numpy as np
 
 from praxis_cli.perception.objects.base import ObjectEstimate
 from praxis_cli.runtime.attempt import AttemptState
@@ -39,4 +44,21 @@ def knot_expectations(schedule: Schedule, k: int, attempt: AttemptState,
     return tuple(out)
 
 
-__all__ = ["knot_expectations"]
+def standing_attitudes(schedule: Schedule, k: int, attempt: AttemptState) -> dict[str, np.ndarray]:
+    """Object -> its z axis (3,) in the robot frame where the demonstration last had it by knot ``k``.
+
+    For every object of the skill that no hand holds or is letting go of now; the demonstrated pose is the one
+    at the latest keyframe (either arm) at or before the knot's time that saw the object, else its first.
+    """
+    held = {h[0] for h in (*attempt.in_hand.values(), *attempt.releasing.values())}
+    t_s = schedule.knots[k].t_s
+    keyframes = sorted((kf for side in schedule.sides for kf in schedule.keyframes[side]), key=lambda kf: kf.t_s)
+    out: dict[str, np.ndarray] = {}
+    for kf in keyframes:
+        for name, pose in kf.object_poses.items():
+            if name not in held and (name not in out or kf.t_s <= t_s):
+                out[name] = pose.to_se3().rotation.as_matrix()[:, 2]
+    return out
+
+
+__all__ = ["knot_expectations", "standing_attitudes"]

@@ -29,7 +29,7 @@ from praxis_cli.runtime.approach import (
 from praxis_cli.runtime.attempt import AttemptOutcome, AttemptState, holds_intact, step_start
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance, posed
 from praxis_cli.runtime.config import RunConfig
-from praxis_cli.runtime.expectations import knot_expectations
+from praxis_cli.runtime.expectations import knot_expectations, standing_attitudes
 from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, releasing
 from praxis_cli.runtime.grounding import KeyframeTargets
 from praxis_cli.runtime.holds import HoldTracker
@@ -282,10 +282,10 @@ class SkillRunner:
             aux = float(max(motors[side][1], self.loop.state.hands.get(side, np.zeros(6))[1]))
             aux = 0.0 if self._turns_thumb_out(side) else aux
             if not any(schedule.closed_at(side, j) for j in range(k, len(schedule.knots))):
-                raised = self.vias.clear_of(side, targets[side], objects, aux)
-                if raised is not None:
-                    targets[side] = raised
-                    self.loop.log.event(self.loop.t_s, "manipulation", f"{side} waits raised clear of the objects")
+                waiting, note = self.vias.waiting(side, self.loop.state.arm[side], targets[side], objects, aux)
+                if waiting is not None:  # kept, so that the knots between this keyframe and the next wait too
+                    targets[side] = attempt.waits[side][schedule.knots[k].keyframes[side]] = waiting
+                    self.loop.log.event(self.loop.t_s, "manipulation", f"{side} {note}")
             via, clearance, name = self.vias.transit(side, self.loop.state.arm[side], targets[side], objects, aux)
             if name:
                 text = (f"{side} passes {name}: no clear way over" if via is None
@@ -400,7 +400,7 @@ class SkillRunner:
         touching = ({s: int(np.sum(contacts(r.normal_force_n, tau))) for s, r in obs.tactile.items()}
                     if self.config.tactile else {})
         return VerifierQuery(obs.t_s, schedule.knots[k].step, k, knot_expectations(schedule, k, attempt, estimate),
-                             T_ee, estimate.poses, ages, touching)
+                             T_ee, estimate.poses, ages, touching, standing_attitudes(schedule, k, attempt))
 
 
 __all__ = ["SkillRunner"]

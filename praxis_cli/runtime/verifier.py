@@ -3,7 +3,8 @@
 The paper uses a VLM (Qwen) comparing the current egocentric view with the demonstration; :class:`Verifier` is
 the interface such a client implements. The built-in :class:`GeometricVerifier` compares perceived object
 poses with the demonstrated object-to-EE relation: an object the hand carries at this keyframe must sit
-where the demonstration had it relative to the EE; an object at rest must still be where it was grounded.
+where the demonstration had it relative to the EE; an object at rest must still be where it was grounded;
+and every object no hand holds, the keyframe's or not, must stand as the demonstration had it by then.
 An object the hand should carry but the camera does not see is judged by the hand's fingertips: held by fewer
 than ``min_grip_contacts`` of them, it is not in the hand.
 """
@@ -68,6 +69,9 @@ class VerifierQuery:
         ages_s: Object name -> age of that perception [s].
         contacts: Side -> fingertips of that hand in contact now (normal force over the tactile regulator's
             tau_n); empty where no tactile sensing is used.
+        standing: Object -> its z axis (3,) as the demonstration had it by now (robot frame), for every object
+            no hand holds: one perceived lying farther than ``rest_fail_rad`` from it has fallen over, whichever
+            arm's keyframe this is.
     """
 
     t_s: float
@@ -78,6 +82,7 @@ class VerifierQuery:
     perceived: Mapping[str, SE3]
     ages_s: Mapping[str, float]
     contacts: Mapping[Side, int] = field(default_factory=dict)
+    standing: Mapping[str, np.ndarray] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -143,12 +148,30 @@ class GeometricVerifier:
 
     def verify(self, query: VerifierQuery) -> Decision:
         """The worst verdict over the keyframe's expectations (failure > uncertain > success)."""
-        decisions = [self._check(query, e) for e in query.expectations]
+        decisions = [self._check(query, e) for e in query.expectations] + self._fallen(query)
         for verdict in (Verdict.FAILURE, Verdict.UNCERTAIN):
             worst = [d for d in decisions if d.verdict is verdict]
             if worst:
                 return worst[0]
         return Decision(Verdict.SUCCESS, "; ".join(d.reason for d in decisions) or "nothing to check")
+
+    def _fallen(self, query: VerifierQuery) -> list[Decision]:
+        """A failure for each freshly perceived object of ``query.standing`` that lies over.
+
+        Pour Water's bottle, knocked by the right hand's exit after its last keyframe, fell over while the left
+        placed the cup; only the left's keyframes followed, whose object is the cup, and the run passed with the
+        bottle lying (layouts 8 and 21 of 33, oracle perception, session 22).
+        """
+        out = []
+        for name, up in query.standing.items():
+            T_now = query.perceived.get(name)
+            if T_now is None or query.ages_s.get(name, float("inf")) > self.config.max_age_s:
+                continue
+            tilt, limit = _axis_angle(T_now, np.asarray(up, float)), self.config.rest_fail_rad
+            if tilt > limit:
+                out.append(Decision(Verdict.FAILURE, f"{name} fallen over: {np.rad2deg(tilt):.0f} deg from how it "
+                                                     f"stood (fails > {np.rad2deg(limit):.0f} deg)"))
+        return out
 
     def _unseen(self, query: VerifierQuery, e: Expectation) -> Decision:
         """An object not perceived recently: uncertain, or a failure where its hand does not hold anything."""

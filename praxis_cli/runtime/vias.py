@@ -84,12 +84,29 @@ class ViaPlanner:
         clearance model, knocked it off Hand Over's tray on its way down (layout 9).
         """
         def clear(posture: np.ndarray) -> bool:
-            return self._clearance(side, posture, objects, thumb_aux_units) >= TRANSIT_CLEARANCE_M
+            return self.clearance(side, posture, objects, thumb_aux_units) >= TRANSIT_CLEARANCE_M
 
         if not objects or clear(q):
             return None
         raised = (self.above(side, q, lift) for lift in WAIT_LIFTS_M)
         return next((r for r in raised if r is not None and clear(r)), None)
+
+    def waiting(self, side: Side, q_now: np.ndarray, q_target: np.ndarray, objects: Objects,
+                thumb_aux_units: float) -> tuple[np.ndarray | None, str]:
+        """Where an empty hand done with the objects waits instead of ``q_target``, and why; (None, "") to go on.
+
+        Raised clear (:meth:`clear_of`); where no raised posture is, a hand clear of the objects at ``q_now``
+        stays there. Pour Water's right, done with the bottle, went on to a demonstrated waiting pose 4 mm from
+        it and 18 cm lower, which no raised posture reached; no way over kept clear, and the straight move
+        knocked the bottle over with the thumb (layout 8).
+        """
+        raised = self.clear_of(side, q_target, objects, thumb_aux_units)
+        if raised is not None:
+            return raised, "waits raised clear of the objects"
+        target_m, now_m = (self.clearance(side, q, objects, thumb_aux_units) for q in (q_target, q_now))
+        if target_m < TRANSIT_CLEARANCE_M <= now_m:
+            return np.array(q_now), f"waits where it is: its keyframe is {1000 * target_m:.0f} mm from an object"
+        return None, ""
 
     def transit(self, side: Side, q_now: np.ndarray, q_target: np.ndarray, objects: Objects,
                 thumb_aux_units: float) -> tuple[tuple[np.ndarray, ...] | None, float, str]:
@@ -105,14 +122,14 @@ class ViaPlanner:
         """
         if not objects or not self.far(side, q_now, q_target):
             return None, np.inf, ""
-        need = min(TRANSIT_CLEARANCE_M, self._clearance(side, q_target, objects, thumb_aux_units) - 1e-3)
+        need = min(TRANSIT_CLEARANCE_M, self.clearance(side, q_target, objects, thumb_aux_units) - 1e-3)
         clearance, name = segment_clearance(self.kin, str(side), q_now, q_target, objects,
                                             thumb_aux_units=thumb_aux_units)
         if clearance >= need:
             return None, clearance, ""
         route = self._clearing(side, q_now, q_target, objects, need, thumb_aux_units)
         if route is None:
-            at_start = self._clearance(side, q_now, objects, thumb_aux_units)
+            at_start = self.clearance(side, q_now, objects, thumb_aux_units)
             if at_start < need:
                 route = self._rising(side, q_now, q_target, objects, (at_start, need), thumb_aux_units, clearance)
         return route, clearance, name
@@ -186,7 +203,7 @@ class ViaPlanner:
     def _rise_clearance(self, side: Side, path: np.ndarray, back: np.ndarray, objects: Objects, aux: float) -> float:
         """Least clearance [m] of the open hand on an exit ``path`` (m, 7) from where its withdrawal ``back`` ends."""
         start = int(np.ceil(float(np.linalg.norm(back)) / RISE_STEP_M))  # path[0] is q0
-        return min(self._clearance(side, q, objects, aux) for q in path[start:])
+        return min(self.clearance(side, q, objects, aux) for q in path[start:])
 
     def _exits(self, side: Side, q0: np.ndarray, T0: SE3, overs: list[np.ndarray | None], objects: Objects,
                floor: float, aux: float, backs: list[np.ndarray]) -> Iterator[_Exit]:
@@ -197,7 +214,7 @@ class ViaPlanner:
         for back in backs:
             for qv in overs:
                 path = None if qv is None else self._exit_path(side, q0, T0, back, qv)
-                if path is not None and min(self._clearance(side, q, objects, aux) for q in path[1:]) >= floor:
+                if path is not None and min(self.clearance(side, q, objects, aux) for q in path[1:]) >= floor:
                     yield back, path, qv
 
     def _sliding_out(self, side: Side, q1: np.ndarray, objects: Objects, legs_need: float, aux: float,
@@ -213,7 +230,7 @@ class ViaPlanner:
         """
         for back, path, qv in exits:
             out = path[int(np.ceil(float(np.linalg.norm(back)) / RISE_STEP_M))]  # path[0] is q0
-            if (self._clearance(side, out, objects, aux) >= 0.0
+            if (self.clearance(side, out, objects, aux) >= 0.0
                     and self._route_clearance(side, (path[-1], qv, q1), objects, aux) >= legs_need):
                 return path, qv
         return None
@@ -234,7 +251,7 @@ class ViaPlanner:
         poses += [SE3.from_translation((0.0, 0.0, rise * j / n_up)) @ T_back for j in range(1, n_up + 1)]
         return joint_path(self.kin, s, q0, poses, self.ik)
 
-    def _clearance(self, side: Side, q: np.ndarray, objects: Objects, aux: float) -> float:
+    def clearance(self, side: Side, q: np.ndarray, objects: Objects, aux: float) -> float:
         """Least clearance [m] of the open hand at the posture ``q`` (7,) [rad] from ``objects``."""
         return hand_clearance(self.kin.forward(q, str(side)), objects, str(side), aux)[0]
 

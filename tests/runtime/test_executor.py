@@ -228,6 +228,22 @@ def test_the_knot_before_a_hand_opens_is_checked_through_the_grasp_it_achieved()
     assert shift < 0.002, f"knot {k} checked through a grasp {1000 * shift:.0f} mm from the measured one"
 
 
+def test_every_knot_tells_the_verifier_how_the_objects_no_hand_holds_should_stand():
+    """While the right hand holds the bottle it is not among the standing objects; once both are put down,
+    every later knot (the left arm's alone too) has the cup and the bottle standing as demonstrated."""
+    from praxis_cli.runtime.schedule import build_schedule
+
+    verifier = RecordingVerifier()
+    _run(verifier, RunConfig(navigate=False, calibrate=False, max_retries=0), task_name="pour_water")
+    schedule = build_schedule(task_skill("pour_water"))
+    holding = [q for q in verifier.queries if schedule.hand_closed_after(Side.RIGHT, q.keyframe)
+               and schedule.hand_closed_after(Side.RIGHT, q.keyframe - 1)]
+    assert holding and all("bottle" not in q.standing for q in holding)
+    last = verifier.queries[-1]
+    assert {"cup", "bottle"} <= set(last.standing)
+    assert all(float(last.standing[n] @ (0.0, 0.0, 1.0)) > np.cos(np.deg2rad(20.0)) for n in ("cup", "bottle"))
+
+
 def _opening_over_two_keyframes(skill, side: str, step: str):
     """``skill`` with ``side``'s release in ``step`` spread over a partly open keyframe, still closed, 12 mm
     further down with what it holds (a compiled release: a person's hand opens over several frames)."""

@@ -102,3 +102,19 @@ def test_an_unseen_carried_object_fails_only_where_its_hand_holds_nothing(touchi
     if verdict is Verdict.FAILURE:
         assert decision.reason == (f"cup not perceived recently and not in the left hand: {touching} fingertips in "
                                    "contact (a hold needs >= 2)")
+
+
+@pytest.mark.parametrize(("tilt_deg", "age_s", "verdict"), [(10.0, 0.0, Verdict.SUCCESS), (60.0, 0.0, Verdict.FAILURE),
+                                                            (60.0, 5.0, Verdict.SUCCESS)])
+def test_an_object_no_keyframe_checks_fails_once_seen_lying_over(tilt_deg, age_s, verdict):
+    """Pour Water's bottle fell after the right arm's last keyframe, while only the left's (the cup's) followed.
+    An object that stands in ``standing`` fails when freshly seen lying over, whichever arm's keyframe it is;
+    the keyframe's own object passing does not hide it, and a stale sighting is not evidence."""
+    T_ee = _ee_at_rest(0.06)
+    lying = REST @ SE3.from_rpy_xyz((np.deg2rad(tilt_deg), 0.0, 0.0), (0.0, 0.0, 0.0))
+    e = Expectation(Side.RIGHT, "cup", True, T_EE_CUP, REST)
+    q = VerifierQuery(0.0, "place cup", 9, (e,), {Side.RIGHT: T_ee}, {"cup": T_ee @ T_EE_CUP, "bottle": lying},
+                      {"cup": 0.0, "bottle": age_s}, standing={"bottle": np.array([0.0, 0.0, 1.0])})
+    decision = GeometricVerifier().verify(q)
+    assert decision.verdict is verdict
+    assert ("bottle fallen over" in decision.reason) == (verdict is Verdict.FAILURE)

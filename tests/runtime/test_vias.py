@@ -226,3 +226,25 @@ def test_where_no_exit_keeps_the_clearance_the_one_whose_rise_keeps_most_is_take
     starts = [hand_clearance(SE3.from_translation(b) @ T0, cup, "left", 1000.0)[0]
               for b in _withdrawals(T0, WITHDRAW_M) + _away(T0, cup, Side.LEFT, 1000.0)]
     assert rise >= min(0.027, max(starts)) - 2e-3 and rise > 0.01
+
+
+def test_a_hand_done_with_the_objects_waits_raised_clear_else_where_it_is(monkeypatch):
+    """Pour Water layout 8: the right's demonstrated waiting pose was 4 mm from the bottle it had put down, no
+    raised posture reached, and the straight move there knocked the bottle over. A hand done with the objects
+    waits raised clear of them; where no raised posture is clear, it stays where it is if that is clear; it goes
+    on where its target is clear, or where it is no clearer itself."""
+    kin = ArmKinematics()
+    planner = ViaPlanner(kin, IKOptions())
+    q_far = _posture(kin, (0.25, 0.20, 0.30))
+    q_beside = _posture(kin, (0.30, 0.25, 0.12))
+    cup = {"cup": (SE3.from_translation((0.30 + 0.06, 0.25, 0.0)), ObjectBounds(0.03, 0.0, 0.14))}
+    assert planner.clearance(Side.LEFT, q_beside, cup, 0.0) < TRANSIT_CLEARANCE_M
+    assert planner.clearance(Side.LEFT, q_far, cup, 0.0) >= TRANSIT_CLEARANCE_M
+    raised, note = planner.waiting(Side.LEFT, q_far, q_beside, cup, 0.0)
+    assert raised is not None and note == "waits raised clear of the objects"
+    assert planner.clearance(Side.LEFT, raised, cup, 0.0) >= TRANSIT_CLEARANCE_M
+    monkeypatch.setattr(planner, "clear_of", lambda *args: None)  # no raised posture reaches clear
+    stay, note = planner.waiting(Side.LEFT, q_far, q_beside, cup, 0.0)
+    assert stay is not None and np.array_equal(stay, q_far) and note.startswith("waits where it is")
+    assert planner.waiting(Side.LEFT, q_beside, q_beside, cup, 0.0) == (None, "")  # not clear where it is
+    assert planner.waiting(Side.LEFT, q_beside, q_far, cup, 0.0) == (None, "")  # its target is clear

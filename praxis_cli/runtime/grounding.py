@@ -4,7 +4,8 @@ Each keyframe is re-grounded on its anchoring object's estimate (T̂_a = T̂_o �
 the target of the other hand where that hand carries the object (hand-overs, pouring); a hand holding the
 object puts *the object* where the demonstration had it (object-centric replay); wraps are mapped for the
 Revo2 (``grasp_mapping.py``); a round object's estimate loses its spin, and its grasp may turn about its axis
-when the demonstrated spin is out of reach. IK is warm-started from the arm's previous keyframe.
+when the demonstrated spin is out of reach. Which pose of the object to use is ``object_poses.py``'s. IK is
+warm-started from the arm's previous keyframe.
 """
 
 from __future__ import annotations
@@ -26,7 +27,6 @@ from praxis_cli.runtime.grasp_mapping import grasp_relation, mapped_target, open
 from praxis_cli.runtime.held_targets import (
     carry_destination,
     held_fallbacks,
-    implied_anchor,
     put_down_key,
     record_put_down,
     through_held_object,
@@ -35,16 +35,13 @@ from praxis_cli.runtime.held_targets import (
     toward_destination,
 )
 from praxis_cli.runtime.loop import ControlLoop
-from praxis_cli.runtime.regrounding import align_spin
+from praxis_cli.runtime.object_poses import ReferencePoses
 from praxis_cli.runtime.retreat import AWAY_M, away_from, release_relative, released_from, retreats
-from praxis_cli.runtime.safety import stale
 from praxis_cli.runtime.schedule import Schedule, held_over, interpolate_targets, neighbours
 from praxis_cli.schema import Keyframe
 
 SPIN_TRIES_DEG = (15, -15, 30, -30, 45, -45, 60, -60, 90, -90)
 """Turns about a round object's axis tried for a keyframe out of reach at the demonstrated spin [deg]."""
-OCCLUDER_M = 0.2
-"""A hand whose EE is this close to an object's last grounded pose may be what hides its marker [m]."""
 CLEAR_SEARCH_LIMIT = 8
 """Targets that converge only into the body passed over, at most, for a later one clear of it."""
 
@@ -71,6 +68,7 @@ class KeyframeTargets:
                  obstacles: Mapping[str, ObjectBounds]) -> None:
         self.loop, self.config, self.kin, self.obstacles = loop, config, kin, obstacles
         self.ik = ClearArmIK(kin, config.ik)
+        self.poses = ReferencePoses(loop, config, kin, obstacles)
 
     def targets(self, schedule: Schedule, k: int, attempt: AttemptState,
                 start: dict[Side, np.ndarray]) -> tuple[dict[Side, np.ndarray] | None, str]:
@@ -115,7 +113,7 @@ class KeyframeTargets:
         if anchor.object is None or anchor.T_object_ee is None:
             options = [_Option(kf.T_robot_ee.to_se3(), "", None)]
         else:
-            T_object = self._reference_pose(side, anchor.object, anchor.anchor_index, i, attempt, store, schedule)
+            T_object = self.poses.reference(side, anchor.object, anchor.anchor_index, i, attempt, store, schedule)
             if T_object is None:
                 return (f"stale perception: {anchor.object} not seen for {self.config.safety.stale_perception_s} s "
                         f"({side} keyframe {i}, {kf.step})")
@@ -331,85 +329,9 @@ class KeyframeTargets:
             attempt.spins[key] = spin
             log(f"{side} grasps {key[1]} turned {np.rad2deg(spin):.0f} deg about its axis (keyframe {i} reachable)")
 
-    def _reference_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
-                        store: bool, schedule: Schedule) -> SE3 | None:
-        """The pose a keyframe is re-grounded on: the anchoring pose of ``name`` for keyframe ``i``.
-
-        Where the other hand will carry ``name`` at this knot, the anchoring pose that its carried pose implies;
-        else the perceived pose (anchored on its last resting pose).
-        """
-        other = side.other
-        held = attempt.in_hand.get(other)
-        if held is not None and held[0] == name and other in attempt.knot_ee:
-            return implied_anchor(attempt.knot_ee[other] @ held[1], schedule.keyframes[side], name, anchor_index, i)
-        return self._object_pose(side, name, anchor_index, i, attempt, store, schedule)
-
-    def _object_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
-                     store: bool, schedule: Schedule) -> SE3 | None:
-        if anchor_index != i and (side, anchor_index) in attempt.grounded:
-            return attempt.grounded[(side, anchor_index)]
-        estimate = self.loop.state.estimate
-        limit = self.config.safety.stale_perception_s
-        if stale([estimate.age(name, self.loop.t_s)], limit):
-            estimate = self.loop.fresh_estimate(limit)
-        if stale([estimate.age(name, self.loop.t_s)], limit):
-            T = (self._held_pose(side, name, attempt) or self._held_pose(side.other, name, attempt)
-                 or self._put_down_pose(name, attempt) or self._occluded_pose(side, name, i, attempt, schedule))
-        else:
-            T = self.unspun(name, estimate.poses[name], schedule.keyframes[side][anchor_index])
-        if T is not None and store and anchor_index == i:
-            attempt.grounded[(side, i)] = T
-        return T
-
-    def _held_pose(self, side: Side, name: str, attempt: AttemptState) -> SE3 | None:
-        """Where ``side``'s hand holds ``name`` now (measured EE @ last hold), if it holds or is letting go of it.
-
-        A bottle turned in the hand faces its marker away from the head camera for longer than the stale limit
-        (Pour Water with camera perception stopped so at "place bottle"); the hand that carries the object
-        knows where it is, to within the slip since the hold was last measured. Asked for the other hand too:
-        at a hand-over the two hands hide the cup's marker (Hand Over with camera perception stopped so as the
-        left closed on it). None when it holds nothing.
-        """
-        held = attempt.hold(side)
-        if held is None or held[0] != name:
-            return None
-        self.loop.log.event(self.loop.t_s, "manipulation", f"{name} not seen: where {side}'s hold puts it")
-        return self.kin.forward(self.loop.state.arm[side], str(side)) @ held[1]
-
-    def _put_down_pose(self, name: str, attempt: AttemptState) -> SE3 | None:
-        """Where a hand let go of ``name`` (``AttemptState.put_down``), or None.
-
-        A bottle put down with its marker turned away stays unseen after the hand has backed off (Pour Water's
-        camera run stopped at the retreat 31 cm from it); what a hand let go of stays where it was left.
-        """
-        T = attempt.put_down.get(name)
-        if T is not None:
-            self.loop.log.event(self.loop.t_s, "manipulation", f"{name} not seen: where it was let go of")
-        return T
-
-    def _occluded_pose(self, side: Side, name: str, i: int, attempt: AttemptState, schedule: Schedule) -> SE3 | None:
-        """Where ``name`` was last grounded for ``side``'s earlier keyframes, while that hand is at it.
-
-        The hand closing on an object hides its marker from the head camera (Pour Water's cup went unseen for
-        over a second in every camera run, which stopped the run as stale perception). Within ``OCCLUDER_M``
-        of the object's last grounded pose the hand is taken to be what hides it and that pose stands; the
-        verifier still checks the object afterwards. None (stale) otherwise.
-        """
-        earlier = [j for (s_, j) in attempt.grounded if s_ is side and j < i
-                   and schedule.keyframes[side][j].reference_object == name]
-        if not earlier:
-            return None
-        T = attempt.grounded[(side, max(earlier))]
-        T_ee = self.kin.forward(self.loop.state.arm[side], str(side))
-        near = float(np.linalg.norm(T_ee.translation - T.translation)) <= OCCLUDER_M
-        return T if near else None
-
     def unspun(self, name: str, T_robot_object: SE3, kf: Keyframe) -> SE3:
-        """A round object's estimate turned to the spin it had at keyframe ``kf`` (``regrounding.align_spin``)."""
-        bounds, demo = self.obstacles.get(name), kf.object_poses.get(name)
-        if bounds is None or not bounds.round_about_z or demo is None:
-            return T_robot_object
-        return align_spin(T_robot_object, demo.to_se3())
+        """A round object's estimate turned to the spin it had at keyframe ``kf`` (``ReferencePoses.unspun``)."""
+        return self.poses.unspun(name, T_robot_object, kf)
 
 
 def _distinct(candidates: list[tuple[SE3, str]]) -> list[tuple[SE3, str]]:
@@ -430,4 +352,4 @@ def _previous(solved: dict[int, np.ndarray], i: int, waited: dict[int, np.ndarra
     return (waited or {}).get(j, solved[j])
 
 
-__all__ = ["AWAY_M", "OCCLUDER_M", "SPIN_TRIES_DEG", "KeyframeTargets"]
+__all__ = ["AWAY_M", "SPIN_TRIES_DEG", "KeyframeTargets"]

@@ -110,10 +110,10 @@ def test_an_unseen_object_in_the_hand_is_where_the_hold_puts_it():
     hold = SE3.from_translation((0.08, 0.0, 0.05))
     for attempt in (AttemptState(in_hand={Side.RIGHT: ("bottle", hold)}),
                     AttemptState(releasing={Side.RIGHT: ("bottle", hold)})):
-        T = t._held_pose(Side.RIGHT, "bottle", attempt)
+        T = t.poses.held(Side.RIGHT, "bottle", attempt)
         assert T is not None and np.allclose(T.as_matrix(), (_Kin().forward(np.ones(7), "right") @ hold).as_matrix())
-    assert t._held_pose(Side.LEFT, "bottle", AttemptState(in_hand={Side.RIGHT: ("bottle", hold)})) is None
-    assert t._held_pose(Side.RIGHT, "cup", AttemptState(in_hand={Side.RIGHT: ("bottle", hold)})) is None
+    assert t.poses.held(Side.LEFT, "bottle", AttemptState(in_hand={Side.RIGHT: ("bottle", hold)})) is None
+    assert t.poses.held(Side.RIGHT, "cup", AttemptState(in_hand={Side.RIGHT: ("bottle", hold)})) is None
     assert loop.log.events == ["bottle not seen: where right's hold puts it"] * 2
 
 
@@ -121,8 +121,8 @@ def test_an_unseen_object_let_go_of_is_where_the_hand_left_it():
     loop = _Loop()
     t = KeyframeTargets(loop, RunConfig(), _Kin(), {})  # type: ignore[arg-type]
     placed = SE3.from_translation((0.35, -0.2, 0.05))
-    assert t._put_down_pose("bottle", AttemptState(put_down={"bottle": placed})) is placed
-    assert t._put_down_pose("cup", AttemptState(put_down={"bottle": placed})) is None
+    assert t.poses.put_down("bottle", AttemptState(put_down={"bottle": placed})) is placed
+    assert t.poses.put_down("cup", AttemptState(put_down={"bottle": placed})) is None
     assert loop.log.events == ["bottle not seen: where it was let go of"]
 
 
@@ -190,10 +190,10 @@ def test_an_object_hidden_between_the_hands_is_where_the_other_hands_hold_puts_i
     T_ee_cup = SE3.from_translation((0.085, 0.0, 0.0))
     schedule = build_schedule(task_skill("hand_over"))
     attempt = AttemptState(in_hand={Side.RIGHT: ("cup", T_ee_cup)})
-    T = t._object_pose(Side.LEFT, "cup", 6, 6, attempt, False, schedule)
+    T = t.poses.object_pose(Side.LEFT, "cup", 6, 6, attempt, False, schedule)
     assert T is not None and np.allclose(T.translation, (0.385, -0.1, 1.0))
     assert loop.log.events == ["cup not seen: where right's hold puts it"]
-    assert t._object_pose(Side.LEFT, "cup", 6, 6, AttemptState(), False, schedule) is None
+    assert t.poses.object_pose(Side.LEFT, "cup", 6, 6, AttemptState(), False, schedule) is None
 
 
 def test_a_keyframe_after_a_wait_is_warm_started_from_where_the_arm_waited():

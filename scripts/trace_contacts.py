@@ -1,7 +1,8 @@
 """Print what touches an object, and how hard, over a window of one simulated bench trial (diagnostics).
 
 Run: ``python scripts/trace_contacts.py skills/hand_over.skill.json --task hand_over --trial 30 --object cup
---from 38 --to 47.6 [--every 5] [--start-distance 3] [--approach straight] [--events] [--hands] [--grasp left]``.
+--from 38 --to 47.6 [--every 5] [--start-distance 3] [--approach straight] [--perception oracle] [--events]
+[--hands] [--grasp left]``.
 The trial's layout and seed are ``benchmarks/bench_run.py``'s, so ``--trial N`` is the bench's trial N. Every
 ``--every`` ticks inside the window it prints the time, the object's position [m] (world) and the normal force
 [N] of each body touching it (``MujocoSimBackend.contact_forces``): the robot's links, sensed or not, and the
@@ -111,6 +112,7 @@ def main() -> None:
     p.add_argument("--every", type=int, default=5)
     p.add_argument("--start-distance", type=float, default=3.0)
     p.add_argument("--approach", default="straight")
+    p.add_argument("--perception", default="oracle", help="oracle or camera (ArUco on the rendered head camera)")
     p.add_argument("--events", action="store_true", help="print the run's events")
     p.add_argument("--hands", action="store_true", help="the object in each hand base frame, and its tilt")
     p.add_argument("--grasp", choices=sorted(HAND_BASES), help="that hand's regulator state at the traced ticks")
@@ -125,7 +127,8 @@ def main() -> None:
     backend = _Tracing(backends.make_backend("sim", task, layout, options), a.object, window, a.every, a.hands)
     config, skills = RunConfig(navigate=a.start_distance > 0), [load_skill(a.skill)]
     with backend:
-        perception, nav = make_perception(backend, task, SessionOptions(), task_objects(skills))
+        perception, nav = make_perception(backend, task, SessionOptions(perception=a.perception),
+                                          task_objects(skills))
         executor = Executor(backend, perception, TargetSeekingPlanner(config.region), builtin_verifier(config), config,
                             _Events(a.events, a.grasp, window, a.every), navigation_perception=nav,
                             obstacles=object_bounds(task), fixture=task.fixture)

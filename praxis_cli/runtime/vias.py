@@ -202,8 +202,7 @@ class ViaPlanner:
 
     def _rise_clearance(self, side: Side, path: np.ndarray, back: np.ndarray, objects: Objects, aux: float) -> float:
         """Least clearance [m] of the open hand on an exit ``path`` (m, 7) from where its withdrawal ``back`` ends."""
-        start = int(np.ceil(float(np.linalg.norm(back)) / RISE_STEP_M))  # path[0] is q0
-        return min(self.clearance(side, q, objects, aux) for q in path[start:])
+        return min(self.clearance(side, q, objects, aux) for q in path[_withdrawn(back):])
 
     def _exits(self, side: Side, q0: np.ndarray, T0: SE3, overs: list[np.ndarray | None], objects: Objects,
                floor: float, aux: float, backs: list[np.ndarray]) -> Iterator[_Exit]:
@@ -229,7 +228,7 @@ class ViaPlanner:
         lifted the cup 7 cm out of the left hand by the thumb (layout 30); 9 cm back it is 13 mm clear.
         """
         for back, path, qv in exits:
-            out = path[int(np.ceil(float(np.linalg.norm(back)) / RISE_STEP_M))]  # path[0] is q0
+            out = path[_withdrawn(back)]
             if (self.clearance(side, out, objects, aux) >= 0.0
                     and self._route_clearance(side, (path[-1], qv, q1), objects, aux) >= legs_need):
                 return path, qv
@@ -259,6 +258,11 @@ class ViaPlanner:
         """Least clearance [m] of the open hand along the joint-space legs between consecutive ``postures``."""
         return min(segment_clearance(self.kin, str(side), a, b, objects, thumb_aux_units=aux)[0]
                    for a, b in zip(postures[:-1], postures[1:], strict=True))
+
+
+def _withdrawn(back: np.ndarray) -> int:
+    """The index in an exit path (``ViaPlanner._exit_path``; its 0 is the start) where withdrawal ``back`` ends."""
+    return int(np.ceil(float(np.linalg.norm(back)) / RISE_STEP_M))
 
 
 def _away(T_robot_ee: SE3, objects: Objects, side: Side, aux: float,

@@ -1,6 +1,7 @@
 """The committed skills/ (scripts/make_sample_skills.py): each validates, covers its task's arms, regenerates."""
 
 import importlib.util
+import json
 from pathlib import Path
 
 import pytest
@@ -55,8 +56,47 @@ def test_committed_skill_has_keyframes_for_the_arms_its_task_uses(path):
         assert len(getattr(skill.arms, side)) >= 2
 
 
+FLOAT_TOLERANCE = 1e-5
+"""How far a number of a regenerated skill may lie from the committed one: regenerated on another CPU, Pour
+Water's skill kept every integer, string and keyframe and moved its floats by up to 1e-6 (hand angles at their
+sixth decimal; poses by ~1e-11): numpy, torch and MediaPipe's kernels round differently across CPUs. On one
+machine compile is byte-for-byte deterministic (``tests/compile/test_pipeline.py``)."""
+
+
+def _differences(a, b, path: str = "") -> list[str]:
+    """Where two parsed skills differ: structure, integers, strings; floats by more than ``FLOAT_TOLERANCE``."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        if set(a) != set(b):
+            return [f"{path}: keys {sorted(set(a) ^ set(b))}"]
+        return [d for k in a for d in _differences(a[k], b[k], f"{path}/{k}")]
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return [f"{path}: {len(a)} items, committed {len(b)}"]
+        return [d for i, (u, v) in enumerate(zip(a, b, strict=True)) for d in _differences(u, v, f"{path}[{i}]")]
+    if isinstance(a, float) and isinstance(b, float):
+        return [] if abs(a - b) <= FLOAT_TOLERANCE else [f"{path}: {a} against {b}"]
+    return [] if a == b and type(a) is type(b) else [f"{path}: {a!r} against {b!r}"]
+
+
+def test_skills_differing_beyond_the_tolerance_are_told_apart():
+    skill = {"arms": {"left": [{"t_s": 1.0, "motor_commands": [1, 2], "step": "pick"}]}}
+    assert _differences(skill, json.loads(json.dumps(skill))) == []
+    near = {"arms": {"left": [{"t_s": 1.0 + FLOAT_TOLERANCE / 2, "motor_commands": [1, 2], "step": "pick"}]}}
+    assert _differences(near, skill) == []
+    for changed in ({"t_s": 1.0 + 2 * FLOAT_TOLERANCE, "motor_commands": [1, 2], "step": "pick"},
+                    {"t_s": 1.0, "motor_commands": [1, 3], "step": "pick"},
+                    {"t_s": 1.0, "motor_commands": [1, 2], "step": "place"},
+                    {"t_s": 1.0, "motor_commands": [1, 2]}):
+        assert _differences({"arms": {"left": [changed]}}, skill)
+    assert _differences({"arms": {"left": []}}, skill) == ["/arms/left: 0 items, committed 1"]
+
+
 @pytest.mark.slow
-def test_regenerating_a_skill_gives_the_same_bytes(tmp_path):
+def test_regenerating_a_skill_gives_the_committed_skill(tmp_path):
+    """Byte for byte on the CPU it was made on; elsewhere the same within ``FLOAT_TOLERANCE``."""
     assert _script().main(["--out", str(tmp_path), "--report-root", str(tmp_path / "reports"), REGENERATED]) == 0
     name = f"{REGENERATED}.skill.json"
-    assert (tmp_path / name).read_bytes() == (ROOT / "skills" / name).read_bytes()
+    regenerated, committed = (p.read_bytes() for p in (tmp_path / name, ROOT / "skills" / name))
+    if regenerated != committed:
+        differences = _differences(json.loads(regenerated), json.loads(committed))
+        assert not differences, f"{len(differences)} differences, first: {differences[:3]}"

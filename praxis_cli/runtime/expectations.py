@@ -1,12 +1,16 @@
 """What the verifier checks at a knot, from the schedule and the attempt.
 
-Each arm's object and where it should be; how every object no hand holds should stand.
+Each arm's object and where it should be; how every object no hand holds, and every one held upright, should
+stand.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
+from praxis_cli.geometry import SE3, Side
 from praxis_cli.perception.objects.base import ObjectEstimate
 from praxis_cli.runtime.attempt import AttemptState
 from praxis_cli.runtime.regrounding import relative_pose
@@ -44,11 +48,17 @@ def knot_expectations(schedule: Schedule, k: int, attempt: AttemptState,
     return tuple(out)
 
 
+UPRIGHT_RAD = float(np.deg2rad(30.0))
+"""A held object whose demonstrated z axis lies within this of vertical is carried upright (a cup) [rad]."""
+
+
 def standing_attitudes(schedule: Schedule, k: int, attempt: AttemptState) -> dict[str, np.ndarray]:
     """Object -> its z axis (3,) in the robot frame where the demonstration last had it by knot ``k``.
 
-    For every object of the skill that no hand holds or is letting go of now; the demonstrated pose is the one
-    at the latest keyframe (either arm) at or before the knot's time that saw the object, else its first.
+    For every object of the skill that no hand holds or is letting go of now, and every held one the
+    demonstration carries upright then (within ``UPRIGHT_RAD`` of vertical; a pouring bottle is not); the
+    demonstrated pose is the one at the latest keyframe (either arm) at or before the knot's time that saw the
+    object, else its first.
     """
     held = {h[0] for h in (*attempt.in_hand.values(), *attempt.releasing.values())}
     t_s = schedule.knots[k].t_s
@@ -56,9 +66,14 @@ def standing_attitudes(schedule: Schedule, k: int, attempt: AttemptState) -> dic
     out: dict[str, np.ndarray] = {}
     for kf in keyframes:
         for name, pose in kf.object_poses.items():
-            if name not in held and (name not in out or kf.t_s <= t_s):
+            if name not in out or kf.t_s <= t_s:
                 out[name] = pose.to_se3().rotation.as_matrix()[:, 2]
-    return out
+    return {n: z for n, z in out.items() if n not in held or float(np.arccos(np.clip(z[2], -1.0, 1.0))) <= UPRIGHT_RAD}
 
 
-__all__ = ["knot_expectations", "standing_attitudes"]
+def held_poses(attempt: AttemptState, T_robot_ee: Mapping[Side, SE3]) -> dict[str, SE3]:
+    """Object -> where its hand's hold puts it now (``T_robot_ee @ T_ee_object``), for every object in a hand."""
+    return {name: T_robot_ee[side] @ T_ee_object for side, (name, T_ee_object) in attempt.in_hand.items()}
+
+
+__all__ = ["UPRIGHT_RAD", "held_poses", "knot_expectations", "standing_attitudes"]

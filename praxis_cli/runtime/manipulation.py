@@ -29,7 +29,7 @@ from praxis_cli.runtime.approach import (
 from praxis_cli.runtime.attempt import AttemptOutcome, AttemptState, holds_intact, step_start
 from praxis_cli.runtime.clearance import ObjectBounds, hand_clearance, posed
 from praxis_cli.runtime.config import RunConfig
-from praxis_cli.runtime.expectations import knot_expectations, standing_attitudes
+from praxis_cli.runtime.expectations import held_poses, knot_expectations, standing_attitudes
 from praxis_cli.runtime.grasp_mapping import grasp_feedforward, in_grasp, releasing
 from praxis_cli.runtime.grounding import KeyframeTargets
 from praxis_cli.runtime.holds import HoldTracker
@@ -400,7 +400,8 @@ class SkillRunner:
         touching = ({s: int(np.sum(contacts(r.normal_force_n, tau))) for s, r in obs.tactile.items()}
                     if self.config.tactile else {})
         return VerifierQuery(obs.t_s, schedule.knots[k].step, k, knot_expectations(schedule, k, attempt, estimate),
-                             T_ee, estimate.poses, ages, touching, standing_attitudes(schedule, k, attempt))
+                             T_ee, estimate.poses, ages, touching, standing_attitudes(schedule, k, attempt),
+                             held_poses(attempt, T_ee))
 
 
 __all__ = ["SkillRunner"]

@@ -70,8 +70,10 @@ class VerifierQuery:
         contacts: Side -> fingertips of that hand in contact now (normal force over the tactile regulator's
             tau_n); empty where no tactile sensing is used.
         standing: Object -> its z axis (3,) as the demonstration had it by now (robot frame), for every object
-            no hand holds: one perceived lying farther than ``rest_fail_rad`` from it has fallen over, whichever
-            arm's keyframe this is.
+            no hand holds and every one held upright: one lying farther than ``rest_fail_rad`` from it (as
+            perceived, or where its hand's hold puts it while unseen) has fallen over, whichever arm's keyframe
+            this is.
+        held: Object -> where its hand's hold puts it now (robot frame), for every object in a hand.
     """
 
     t_s: float
@@ -83,6 +85,7 @@ class VerifierQuery:
     ages_s: Mapping[str, float]
     contacts: Mapping[Side, int] = field(default_factory=dict)
     standing: Mapping[str, np.ndarray] = field(default_factory=dict)
+    held: Mapping[str, SE3] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -156,31 +159,52 @@ class GeometricVerifier:
         return Decision(Verdict.SUCCESS, "; ".join(d.reason for d in decisions) or "nothing to check")
 
     def _fallen(self, query: VerifierQuery) -> list[Decision]:
-        """A failure for each freshly perceived object of ``query.standing`` that lies over.
+        """A failure for each object of ``query.standing`` that lies over, as perceived or as held while unseen.
 
         Pour Water's bottle, knocked by the right hand's exit after its last keyframe, fell over while the left
         placed the cup; only the left's keyframes followed, whose object is the cup, and the run passed with the
-        bottle lying (layouts 8 and 21 of 33, oracle perception, session 22).
+        bottle lying (layouts 8 and 21 of 33, oracle perception, session 22). With camera perception Hand
+        Over's left turned the unseen cup 59-77 deg in the hand on the way onto the tray, whose keyframes check
+        the tray, and the run passed with the cup lying (layout 7).
         """
         out = []
         for name, up in query.standing.items():
-            T_now = query.perceived.get(name)
-            if T_now is None or query.ages_s.get(name, float("inf")) > self.config.max_age_s:
+            fresh = name in query.perceived and query.ages_s.get(name, float("inf")) <= self.config.max_age_s
+            T_now = query.perceived[name] if fresh else query.held.get(name)
+            if T_now is None:
                 continue
             tilt, limit = _axis_angle(T_now, np.asarray(up, float)), self.config.rest_fail_rad
             if tilt > limit:
-                out.append(Decision(Verdict.FAILURE, f"{name} fallen over: {np.rad2deg(tilt):.0f} deg from how it "
-                                                     f"stood (fails > {np.rad2deg(limit):.0f} deg)"))
+                how = "" if fresh else " where its hand's hold puts it"
+                out.append(Decision(Verdict.FAILURE, f"{name} fallen over{how}: {np.rad2deg(tilt):.0f} deg from how "
+                                                     f"it stood (fails > {np.rad2deg(limit):.0f} deg)"))
         return out
 
     def _unseen(self, query: VerifierQuery, e: Expectation) -> Decision:
-        """An object not perceived recently: uncertain, or a failure where its hand does not hold anything."""
+        """An object not perceived recently: uncertain, or a failure where its hand holds nothing or tips it.
+
+        A carried object its hand touches with ``min_grip_contacts`` fingertips is where the hold puts it, as far
+        as the hand can tell; tipped there more than ``carry_fail_rad`` from the demonstrated attitude, it fails.
+        With camera perception Hand Over's left, taking the wrist's demonstrated path onto the tray (its upright
+        targets out of reach), turned the cup 59-77 deg in the hand with its marker out of view, and the run
+        advanced through every later keyframe "after 3 uncertain checks" with the cup lying (layout 7,
+        session 22).
+        """
+        c = self.config
         touching = query.contacts.get(e.side)
-        if not e.carried or touching is None or touching >= self.config.min_grip_contacts:
+        if not e.carried or touching is None:
             return Decision(Verdict.UNCERTAIN, f"{e.object} not perceived recently")
-        return Decision(Verdict.FAILURE, f"{e.object} not perceived recently and not in the {e.side} hand: "
-                                         f"{touching} fingertips in contact (a hold needs >= "
-                                         f"{self.config.min_grip_contacts})")
+        if touching < c.min_grip_contacts:
+            return Decision(Verdict.FAILURE, f"{e.object} not perceived recently and not in the {e.side} hand: "
+                                             f"{touching} fingertips in contact (a hold needs >= "
+                                             f"{c.min_grip_contacts})")
+        held = query.T_robot_ee[e.side] @ e.T_ee_object
+        turn = _axis_angle(held, _up(e, held))
+        if turn > c.carry_fail_rad:
+            return Decision(Verdict.FAILURE, f"{e.object} not perceived recently; where the {e.side} hand's hold puts "
+                                             f"it, {np.rad2deg(turn):.0f} deg over (fails > "
+                                             f"{np.rad2deg(c.carry_fail_rad):.0f} deg)")
+        return Decision(Verdict.UNCERTAIN, f"{e.object} not perceived recently")
 
     def _check(self, query: VerifierQuery, e: Expectation) -> Decision:
         c = self.config

@@ -228,9 +228,11 @@ def test_the_knot_before_a_hand_opens_is_checked_through_the_grasp_it_achieved()
     assert shift < 0.002, f"knot {k} checked through a grasp {1000 * shift:.0f} mm from the measured one"
 
 
-def test_every_knot_tells_the_verifier_how_the_objects_no_hand_holds_should_stand():
-    """While the right hand holds the bottle it is not among the standing objects; once both are put down,
-    every later knot (the left arm's alone too) has the cup and the bottle standing as demonstrated."""
+def test_every_knot_tells_the_verifier_how_the_objects_should_stand():
+    """While the right hand holds the bottle, the knots say where its hold puts it, and ask it to stand only
+    where the demonstration carries it upright (not while pouring); once both are put down, every later knot
+    (the left arm's alone too) has the cup and the bottle standing as demonstrated."""
+    from praxis_cli.runtime.expectations import UPRIGHT_RAD
     from praxis_cli.runtime.schedule import build_schedule
 
     verifier = RecordingVerifier()
@@ -238,7 +240,10 @@ def test_every_knot_tells_the_verifier_how_the_objects_no_hand_holds_should_stan
     schedule = build_schedule(task_skill("pour_water"))
     holding = [q for q in verifier.queries if schedule.hand_closed_after(Side.RIGHT, q.keyframe)
                and schedule.hand_closed_after(Side.RIGHT, q.keyframe - 1)]
-    assert holding and all("bottle" not in q.standing for q in holding)
+    assert holding and all("bottle" in q.held for q in holding)
+    upright = [q for q in holding if "bottle" in q.standing]
+    assert upright and len(upright) < len(holding)  # the pour's knots do not ask it to stand
+    assert all(float(q.standing["bottle"][2]) >= np.cos(UPRIGHT_RAD) for q in upright)
     last = verifier.queries[-1]
     assert {"cup", "bottle"} <= set(last.standing)
     assert all(float(last.standing[n] @ (0.0, 0.0, 1.0)) > np.cos(np.deg2rad(20.0)) for n in ("cup", "bottle"))

@@ -104,6 +104,23 @@ def test_an_unseen_carried_object_fails_only_where_its_hand_holds_nothing(touchi
                                    "contact (a hold needs >= 2)")
 
 
+@pytest.mark.parametrize(("tilt_deg", "verdict"), [(0.0, Verdict.UNCERTAIN), (20.0, Verdict.UNCERTAIN),
+                                                  (60.0, Verdict.FAILURE)])
+def test_an_unseen_object_the_hand_holds_fails_where_its_hold_tips_it(tilt_deg, verdict):
+    """Hand Over with camera perception, layout 7: the left turned the unseen cup 59-77 deg in the hand on the
+    way onto the tray and every later keyframe advanced as uncertain. Held by >= 2 fingertips, the object is where
+    the hold puts it; tipped there beyond ``carry_fail_rad`` (30 deg) from the demonstrated upright attitude, it
+    fails, else it stays uncertain."""
+    e = Expectation(Side.LEFT, "cup", True, T_EE_CUP, REST, np.array([0.0, 0.0, 1.0]))
+    turned = _ee_at_rest(0.06) @ SE3.from_rpy_xyz((np.deg2rad(tilt_deg), 0.0, 0.0), (0.0, 0.0, 0.0))
+    q = VerifierQuery(0.0, "place cup", 9, (e,), {Side.LEFT: turned}, {}, {}, {Side.LEFT: 4})
+    decision = GeometricVerifier().verify(q)
+    assert decision.verdict is verdict
+    if verdict is Verdict.FAILURE:
+        assert decision.reason == ("cup not perceived recently; where the left hand's hold puts it, 60 deg over "
+                                   "(fails > 30 deg)")
+
+
 @pytest.mark.parametrize(("tilt_deg", "age_s", "verdict"), [(10.0, 0.0, Verdict.SUCCESS), (60.0, 0.0, Verdict.FAILURE),
                                                             (60.0, 5.0, Verdict.SUCCESS)])
 def test_an_object_no_keyframe_checks_fails_once_seen_lying_over(tilt_deg, age_s, verdict):
@@ -118,3 +135,19 @@ def test_an_object_no_keyframe_checks_fails_once_seen_lying_over(tilt_deg, age_s
     decision = GeometricVerifier().verify(q)
     assert decision.verdict is verdict
     assert ("bottle fallen over" in decision.reason) == (verdict is Verdict.FAILURE)
+
+
+@pytest.mark.parametrize(("tilt_deg", "verdict"), [(10.0, Verdict.SUCCESS), (60.0, Verdict.FAILURE)])
+def test_an_unseen_held_object_is_judged_standing_where_its_hold_puts_it(tilt_deg, verdict):
+    """Hand Over with camera perception, layout 7: the keyframes onto the tray check the tray, and the unseen cup
+    the left had turned 59-77 deg in the hand passed. An object held upright in the demonstration, unseen, is
+    judged where its hand's hold puts it; a stale sighting does not stand in for that."""
+    tray = Expectation(Side.LEFT, "tray", False, T_EE_CUP, REST)
+    held = REST @ SE3.from_rpy_xyz((np.deg2rad(tilt_deg), 0.0, 0.0), (0.0, 0.0, 0.0))
+    q = VerifierQuery(0.0, "place cup", 9, (tray,), {Side.LEFT: _ee_at_rest(0.0)}, {"tray": REST, "cup": REST},
+                      {"tray": 0.0, "cup": 5.0}, {Side.LEFT: 4}, standing={"cup": np.array([0.0, 0.0, 1.0])},
+                      held={"cup": held})
+    decision = GeometricVerifier().verify(q)
+    assert decision.verdict is verdict
+    if verdict is Verdict.FAILURE:
+        assert decision.reason.startswith("cup fallen over where its hand's hold puts it: 60 deg")

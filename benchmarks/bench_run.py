@@ -8,7 +8,9 @@ Usage: python benchmarks/bench_run.py SKILL.json --task hand_over [--trials 3] [
 ``scripted`` runs the task's own scripted demonstration at its default layout as the skill (its wrist
 waypoints as EE keyframes, ``tests/runtime/fakes.task_skill``), which measures the runtime apart from compile.
 The step table is the verifier's; after each trial the simulator's ground truth is checked for a task object
-fallen over (``attempt.fallen_objects``), and full successes that end so are counted as false.
+fallen over (``attempt.fallen_objects``), and full successes that end so are counted as false; the full
+successes whose last keyframe passed only because its checks stayed uncertain are counted too
+(``RunResult.ends_unverified``).
 """
 
 from __future__ import annotations
@@ -72,10 +74,13 @@ def main() -> None:
         false_success += bool(results[-1].success and fallen)
         if a.details:
             failed = next((st for st in results[-1].steps if not st.success), None)
-            print(f"trial {trial}: " + ("all steps" if failed is None else f"{failed.name}: {failed.detail}")
-                  + (f" (simulator at the end: {lying})" if fallen else ""))
+            unverified = ", its last keyframe advanced unverified" if results[-1].ends_unverified else ""
+            outcome = "all steps" + unverified if failed is None else f"{failed.name}: {failed.detail}"
+            print(f"trial {trial}: {outcome}" + (f" (simulator at the end: {lying})" if fallen else ""))
     print(format_table(results))
     print(f"ground truth: {false_success} of the full successes end with an object fallen over (> 45 deg)")
+    unverified = sum(r.success and r.ends_unverified for r in results)
+    print(f"verifier: {unverified} of the full successes end on a keyframe advanced after uncertain checks")
     sim, wall = sum(r.sim_time_s for r in results), sum(r.wall_time_s for r in results)
     print(f"Avg. Len. {average_length(results):.2f}; real-time factor {sim / wall:.2f}x")
     med = np.median([r.compute_ms[0] for r in results])

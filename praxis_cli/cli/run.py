@@ -71,6 +71,9 @@ def run(
     with instance:
         result = run_skills(instance, task_def, loaded, config, options)
     stderr_console().print(format_table([result]))
+    if result.ends_unverified:
+        stderr_console().print("the last keyframe passed only after uncertain checks (an object out of view): "
+                               "its success is not verified")
     if json_out:
         print_json(result.as_dict())
     if not result.success:

@@ -33,12 +33,14 @@ class AttemptOutcome:
         failed_knot: Index of the knot that failed, or None when every knot passed.
         reason: Why it failed (or "").
         abort: True when the failure must stop the run (stale perception), not trigger a retry.
+        ends_unverified: Every knot passed, the last only because its checks stayed uncertain.
     """
 
     completed_knots: int
     failed_knot: int | None
     reason: str = ""
     abort: bool = False
+    ends_unverified: bool = False
 
 
 class Release(NamedTuple):

@@ -106,6 +106,7 @@ class Executor:
         self.fixture = fixture
         self.events: list[tuple[float, str, str]] = []
         self.retries = 0
+        self.ends_unverified = False
         self._last_camera_s = -math.inf
 
     def _event(self, stage: str, text: str, data: dict | None = None) -> None:
@@ -139,6 +140,7 @@ class Executor:
             task=skills[0].task if skills else "", steps=tuple(rows), retries=self.retries,
             sim_time_s=self.loop.t_s - obs0.t_s, wall_time_s=time.perf_counter() - wall0,
             compute_ms=self.loop.compute_ms(), aborted=aborted, events=tuple(self.events),
+            ends_unverified=self.ends_unverified,
         )
 
     # --- stage 1 -------------------------------------------------------------------------------------
@@ -309,6 +311,7 @@ class Executor:
         # Step-wise success is how far the skill got in its best attempt: a retry that fails earlier (the cup
         # knocked over by the failed attempt) does not undo the steps an earlier attempt accomplished.
         outcome = best
+        self.ends_unverified = outcome.failed_knot is None and outcome.ends_unverified
         failed_step = schedule.knots[outcome.failed_knot].step if outcome.failed_knot is not None else None
         rows, reached = [], True
         duration = self.loop.t_s - t0

@@ -118,6 +118,7 @@ class SkillRunner:
             if side not in attempt.in_hand:
                 reg.reset()
         prev_t = schedule.knots[first_knot].t_s if schedule.knots else 0.0
+        decision = Decision(Verdict.SUCCESS, "")
         for k in range(first_knot, len(schedule.knots)):
             knot = schedule.knots[k]
             targets, why = self.grounding.targets(schedule, k, attempt, start)
@@ -136,13 +137,15 @@ class SkillRunner:
             self._settle_grasps(schedule, k, closed, height_m)
             self.holds.update(schedule, k, attempt)
             decision = self._verify(schedule, k, attempt, closed, height_m)
-            self.loop.log.event(self.loop.t_s, "manipulation", f"keyframe {k} ({knot.step}): {decision.verdict.value}",
+            unverified = " (advanced unverified)" if decision.advanced else ""
+            self.loop.log.event(self.loop.t_s, "manipulation",
+                                f"keyframe {k} ({knot.step}): {decision.verdict.value}{unverified}",
                                 {"reason": decision.reason})
             if decision.verdict is Verdict.FAILURE:
                 return AttemptOutcome(k, k, decision.reason)
             self.holds.drop(schedule, k, attempt)
             self.holds.track(schedule, k, attempt)
-        return AttemptOutcome(len(schedule.knots), None)
+        return AttemptOutcome(len(schedule.knots), None, ends_unverified=decision.advanced)
 
     # --- motion --------------------------------------------------------------------------------------
     def _approach_paths(self, schedule: Schedule, k: int, targets: dict[Side, np.ndarray]) -> dict[Side, np.ndarray]:
@@ -366,7 +369,7 @@ class SkillRunner:
                 return decision
             self._hold_regulated(closed, height_m, 5)
         reason = f"advanced after {self.config.max_uncertain} uncertain checks: {decision.reason}"
-        return Decision(Verdict.SUCCESS, reason)
+        return Decision(Verdict.SUCCESS, reason, advanced=True)
 
     def _settle_grasps(self, schedule: Schedule, k: int, closed: dict[Side, bool], height_m: float) -> None:
         """After a demonstrated closure, hold still until every touching finger presses at its target.

@@ -40,6 +40,8 @@ class RunResult:
         compute_ms: Per-tick compute of the runtime (median, p99) excluding backend calls [ms].
         aborted: Why the run stopped early, or "".
         events: (t_s, stage, text) stage events.
+        ends_unverified: The last skill's last keyframe passed only because its checks stayed uncertain (an
+            object out of the camera's view): its success is the runner's assumption, not the verifier's finding.
     """
 
     task: str
@@ -50,6 +52,7 @@ class RunResult:
     compute_ms: tuple[float, float] = (0.0, 0.0)
     aborted: str = ""
     events: tuple[tuple[float, str, str], ...] = field(default_factory=tuple)
+    ends_unverified: bool = False
 
     @property
     def success(self) -> bool:
@@ -82,6 +85,7 @@ class RunResult:
             "real_time_factor": round(self.sim_time_s / self.wall_time_s, 3) if self.wall_time_s > 0 else None,
             "tick_compute_ms": {"median": round(self.compute_ms[0], 4), "p99": round(self.compute_ms[1], 4)},
             "aborted": self.aborted,
+            "ends_unverified": self.ends_unverified,
             "steps": [asdict(s) for s in self.steps],
         }
 

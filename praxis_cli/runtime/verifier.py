@@ -90,10 +90,14 @@ class VerifierQuery:
 
 @dataclass(frozen=True)
 class Decision:
-    """A verdict with its reason (one line, numbers included)."""
+    """A verdict with its reason (one line, numbers included).
+
+    ``advanced``: a success only because the checks stayed uncertain (the runner advanced after its last look).
+    """
 
     verdict: Verdict
     reason: str
+    advanced: bool = False
 
 
 class Verifier(Protocol):

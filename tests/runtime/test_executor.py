@@ -228,6 +228,36 @@ def test_the_knot_before_a_hand_opens_is_checked_through_the_grasp_it_achieved()
     assert shift < 0.002, f"knot {k} checked through a grasp {1000 * shift:.0f} mm from the measured one"
 
 
+class UncertainAfter:
+    """Succeeds at every keyframe before ``k``, stays uncertain from it on."""
+
+    def __init__(self, k: int) -> None:
+        self.k = k
+
+    def verify(self, query):
+        if query.keyframe < self.k:
+            return Decision(Verdict.SUCCESS, "seen")
+        return Decision(Verdict.UNCERTAIN, "cup not perceived recently")
+
+
+def test_a_run_whose_last_keyframe_passed_on_uncertain_checks_says_so():
+    """A keyframe that stays uncertain is passed after ``max_uncertain`` more looks (the paper's "observe again"),
+    logged "(advanced unverified)"; a run that ends on one says so in its result, one that ends verified does
+    not."""
+    from praxis_cli.runtime.schedule import build_schedule
+
+    config = RunConfig(navigate=False, max_retries=0)
+    schedule = build_schedule(task_skill("hand_over"))
+    last = len(schedule.knots) - 1
+    verified, _ = _run(UncertainAfter(last + 1), config)
+    assert verified.success and not verified.ends_unverified
+    log = EventLog()
+    ended, _ = _run(UncertainAfter(last), config, log=log)
+    assert ended.success and ended.ends_unverified and ended.as_dict()["ends_unverified"] is True
+    advanced = [t for t in log.texts if t.endswith("(advanced unverified)")]
+    assert advanced == [f"keyframe {last} ({schedule.knots[last].step}): success (advanced unverified)"]
+
+
 def test_every_knot_tells_the_verifier_how_the_objects_should_stand():
     """While the right hand holds the bottle, the knots say where its hold puts it, and ask it to stand only
     where the demonstration carries it upright (not while pouring); once both are put down, every later knot

@@ -24,13 +24,10 @@ import numpy as np  # noqa: E402
 
 from praxis_cli import backends  # noqa: E402
 from praxis_cli.errors import PraxisError, UnknownNameError  # noqa: E402
-from praxis_cli.runtime.clearance import object_bounds  # noqa: E402
 from praxis_cli.runtime.config import RunConfig  # noqa: E402
-from praxis_cli.runtime.executor import Executor, task_objects  # noqa: E402
-from praxis_cli.runtime.interface import BackendOptions  # noqa: E402
+from praxis_cli.runtime.interface import CONTROL_DT_S, BackendOptions  # noqa: E402
 from praxis_cli.runtime.log import NullRunLog  # noqa: E402
-from praxis_cli.runtime.navigation import TargetSeekingPlanner  # noqa: E402
-from praxis_cli.runtime.session import SessionOptions, builtin_verifier, make_perception, start_pose  # noqa: E402
+from praxis_cli.runtime.session import PERCEPTION_NAMES, SessionOptions, run_skills, start_pose  # noqa: E402
 from praxis_cli.schema import load_skill  # noqa: E402
 from praxis_cli.tasks import get_task, layout_sequence  # noqa: E402
 
@@ -50,7 +47,7 @@ class _Events(NullRunLog):
     def grasp(self, t_s: float, side, state) -> None:  # noqa: ANN001, D102
         if str(side) != self.grasp_side or not self.window[0] <= t_s <= self.window[1]:
             return
-        if round(t_s / 0.02) % self.every == 0:
+        if round(t_s / CONTROL_DT_S) % self.every == 0:
             s = state()
             caps = [None if u is None else int(u) for u in s["cap_units"]]
             print(f"{t_s:7.2f} {side} grasp engaged={s['engaged']} gripped={s['gripped']} f*={s['f_star_n']:.1f} "
@@ -112,7 +109,8 @@ def main() -> None:
     p.add_argument("--every", type=int, default=5)
     p.add_argument("--start-distance", type=float, default=3.0)
     p.add_argument("--approach", default="straight")
-    p.add_argument("--perception", default="oracle", help="oracle or camera (ArUco on the rendered head camera)")
+    p.add_argument("--perception", default="oracle", choices=PERCEPTION_NAMES,
+                   help="camera: ArUco on the rendered head camera")
     p.add_argument("--events", action="store_true", help="print the run's events")
     p.add_argument("--hands", action="store_true", help="the object in each hand base frame, and its tilt")
     p.add_argument("--grasp", choices=sorted(HAND_BASES), help="that hand's regulator state at the traced ticks")
@@ -122,17 +120,14 @@ def main() -> None:
     if a.object not in names:  # before the run, not at the window
         raise UnknownNameError("object", a.object, names)
     layout = next(itertools.islice(layout_sequence(task), a.trial, None))
-    options = BackendOptions(seed=a.trial, start=start_pose(a.start_distance, a.approach, a.trial))
+    options = BackendOptions(seed=a.trial, start=start_pose(a.start_distance, a.approach, a.trial),
+                             camera=a.perception == "camera")
     window = (a.t0, a.t1)
     backend = _Tracing(backends.make_backend("sim", task, layout, options), a.object, window, a.every, a.hands)
     config, skills = RunConfig(navigate=a.start_distance > 0), [load_skill(a.skill)]
     with backend:
-        perception, nav = make_perception(backend, task, SessionOptions(perception=a.perception),
-                                          task_objects(skills))
-        executor = Executor(backend, perception, TargetSeekingPlanner(config.region), builtin_verifier(config), config,
-                            _Events(a.events, a.grasp, window, a.every), navigation_perception=nav,
-                            obstacles=object_bounds(task), fixture=task.fixture)
-        result = executor.run(skills)
+        result = run_skills(backend, task, skills, config, SessionOptions(perception=a.perception),
+                            _Events(a.events, a.grasp, window, a.every))
     print("steps:", ", ".join(f"{s.name} {'ok' if s.success else 'FAILED'}" for s in result.steps))
 
 

@@ -68,7 +68,7 @@ def standing_attitudes(schedule: Schedule, k: int, attempt: AttemptState) -> dic
         for name, pose in kf.object_poses.items():
             if name not in out or kf.t_s <= t_s:
                 out[name] = pose.to_se3().rotation.as_matrix()[:, 2]
-    return {n: z for n, z in out.items() if n not in held or float(np.arccos(np.clip(z[2], -1.0, 1.0))) <= UPRIGHT_RAD}
+    return {n: z for n, z in out.items() if n not in held or z[2] >= np.cos(UPRIGHT_RAD)}
 
 
 def held_poses(attempt: AttemptState, T_robot_ee: Mapping[Side, SE3]) -> dict[str, SE3]:

@@ -36,7 +36,7 @@ class ReferencePoses:
         self.loop, self.config, self.kin, self.obstacles = loop, config, kin, obstacles
 
     def reference(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
-                        store: bool, schedule: Schedule) -> SE3 | None:
+                  store: bool, schedule: Schedule) -> SE3 | None:
         """The pose a keyframe is re-grounded on: the anchoring pose of ``name`` for keyframe ``i``.
 
         Where the other hand will carry ``name`` at this knot, the anchoring pose that its carried pose implies;
@@ -49,7 +49,7 @@ class ReferencePoses:
         return self.object_pose(side, name, anchor_index, i, attempt, store, schedule)
 
     def object_pose(self, side: Side, name: str, anchor_index: int, i: int, attempt: AttemptState,
-                     store: bool, schedule: Schedule) -> SE3 | None:
+                    store: bool, schedule: Schedule) -> SE3 | None:
         """The pose of ``name`` for ``side``'s keyframe ``i`` anchored at keyframe ``anchor_index``.
 
         Its grounded pose for a moving keyframe, else the fresh estimate (unspun), else inferred unseen; stored

@@ -20,7 +20,7 @@ from praxis_cli.runtime.clearance import object_bounds
 from praxis_cli.runtime.config import RunConfig
 from praxis_cli.runtime.executor import Executor, task_objects
 from praxis_cli.runtime.interface import Backend, StartPose
-from praxis_cli.runtime.log import McapRunLog
+from praxis_cli.runtime.log import McapRunLog, RunLog
 from praxis_cli.runtime.navigation import TargetSeekingPlanner
 from praxis_cli.runtime.result import RunResult
 from praxis_cli.runtime.verifier import GeometricVerifier, GeometricVerifierConfig
@@ -91,25 +91,28 @@ def make_perception(backend: Backend, task: TaskDefinition, options: SessionOpti
     return camera, oracle or camera
 
 
-def builtin_verifier(config: RunConfig) -> GeometricVerifier:
+def _verifier(config: RunConfig) -> GeometricVerifier:
     """The built-in verifier, an unseen carried object judged by the tactile regulator's M fingertips."""
     return GeometricVerifier(GeometricVerifierConfig(min_grip_contacts=config.tactile_config.min_contacts))
 
 
 def run_skills(backend: Backend, task: TaskDefinition, skills: list[Skill], config: RunConfig,
-               options: SessionOptions) -> RunResult:
-    """Run ``skills`` on a connected backend with the built-in planner and verifier."""
+               options: SessionOptions, log: RunLog | None = None) -> RunResult:
+    """Run ``skills`` on a connected backend with the built-in planner and verifier.
+
+    The run log is ``log`` where given (the caller's to close), else the MCAP at ``options.log_path``, if any.
+    """
     perception, nav = make_perception(backend, task, options, task_objects(skills))
-    log = McapRunLog(options.log_path, options.log_camera_period_s) if options.log_path else None
+    owned = McapRunLog(options.log_path, options.log_camera_period_s) if log is None and options.log_path else None
     try:
-        executor = Executor(backend, perception, TargetSeekingPlanner(config.region), builtin_verifier(config),
-                            config, log, navigation_perception=nav, obstacles=object_bounds(task),
+        executor = Executor(backend, perception, TargetSeekingPlanner(config.region), _verifier(config), config,
+                            log or owned, navigation_perception=nav, obstacles=object_bounds(task),
                             fixture=task.fixture)
         return executor.run(skills)
     finally:
-        if log is not None:
-            log.close()
+        if owned is not None:
+            owned.close()
 
 
-__all__ = ["APPROACH_NAMES", "PERCEPTION_NAMES", "SessionOptions", "builtin_verifier", "make_perception",
-           "marker_specs", "run_skills", "start_pose"]
+__all__ = ["APPROACH_NAMES", "PERCEPTION_NAMES", "SessionOptions", "make_perception", "marker_specs",
+           "run_skills", "start_pose"]

@@ -4,9 +4,10 @@ The paper uses a VLM (Qwen) comparing the current egocentric view with the demon
 the interface such a client implements. The built-in :class:`GeometricVerifier` compares perceived object
 poses with the demonstrated object-to-EE relation: an object the hand carries at this keyframe must sit
 where the demonstration had it relative to the EE; an object at rest must still be where it was grounded;
-and every object no hand holds, the keyframe's or not, must stand as the demonstration had it by then.
-An object the hand should carry but the camera does not see is judged by the hand's fingertips: held by fewer
-than ``min_grip_contacts`` of them, it is not in the hand.
+and every object no hand holds, or that the demonstration carries upright, must stand as the demonstration had
+it by then, the keyframe's or not. An object the hand should carry but the camera does not see is judged by the
+hand: held by fewer than ``min_grip_contacts`` fingertips, it is not in the hand; held, it is where the hold
+puts it.
 """
 
 from __future__ import annotations

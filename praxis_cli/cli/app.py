@@ -30,6 +30,7 @@ def build_app() -> typer.Typer:
         no_args_is_help=True,
         pretty_exceptions_enable=False,
         add_completion=False,
+        rich_markup_mode=None,  # help texts carry units in brackets ("[m]"), which rich markup would swallow
         help="One egocentric RGB-D demonstration to a verified keyframe skill for a G1 with Revo2 hands.",
     )
     app.callback()(_root)

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
+from rich.markup import escape
 
 from praxis_cli.cli.console import print_json, stderr_console
 from praxis_cli.errors import ExitCode, PraxisError
@@ -54,7 +55,7 @@ def _mark(ok: bool) -> str:
 
 def _row(kf: dict[str, Any]) -> tuple[str, ...]:
     return (
-        kf["side"], str(kf["index"]), f"{kf['t_s']:.2f}", kf["step"], _mark(kf["reached"]),
+        kf["side"], str(kf["index"]), f"{kf['t_s']:.2f}", escape(kf["step"]), _mark(kf["reached"]),
         f"{kf['position_error_m'] * 1e3:.2f}", f"{math.degrees(kf['rotation_error_rad']):.2f}",
         _mark(kf["within_limits"]), _mark(kf["collision_free"]), _mm(kf["min_clearance_m"]), _mark(kf["hand_ok"]),
     )  # fmt: skip
@@ -66,11 +67,11 @@ def _print_table(doc: dict[str, Any]) -> None:
 
     console = stderr_console()
     if "error" in doc:
-        console.print(f"[bold red]INVALID[/] {doc['error']}")
+        console.print(f"[bold red]INVALID[/] {escape(doc['error'])}")
         return
     table = Table(title=f"{doc['source']} ({doc['task']})", title_justify="left")
     for col in _COLUMNS:
-        table.add_column(col, justify="right" if "[" in col or col == "kf" else "left")
+        table.add_column(escape(col), justify="right" if "[" in col or col == "kf" else "left")
     for kf in doc["keyframes"]:
         table.add_row(*_row(kf))
     console.print(table)
@@ -80,7 +81,7 @@ def _print_table(doc: dict[str, Any]) -> None:
         f"minimum clearance {_mm(doc['min_clearance_m'])} mm"
     )
     for line in doc["failures"]:
-        console.print(f"[red]FAIL[/] {line}")
+        console.print(f"[red]FAIL[/] {escape(line)}")
     console.print("[bold green]VALID[/]" if doc["valid"] else "[bold red]NOT VALID[/]")
 
 

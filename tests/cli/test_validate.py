@@ -32,6 +32,17 @@ def test_valid_skill_exits_zero_and_prints_the_table(skill_path: Path, capsys) -
     assert main(["validate", str(skill_path)]) == 0
     err = capsys.readouterr().err
     assert "VALID" in err and "minimum clearance" in err and "NOT VALID" not in err
+    # units in brackets are text, not rich markup; a log's table keeps one row per keyframe
+    assert all(unit in err for unit in ("t [s]", "pos [mm]", "rot [deg]", "clear [mm]"))
+    assert sum(line.startswith("│ left") for line in err.splitlines()) == 5
+
+
+@pytest.mark.parametrize(("command", "text"), [("synth", "Wrist to middle fingertip [m]."),
+                                               ("synth", "[px per 320 px of width]"),
+                                               ("run", "Start this far from the table [m].")])
+def test_help_keeps_the_units_in_brackets(command: str, text: str, capsys) -> None:
+    assert main([command, "--help"]) == 0
+    assert text in " ".join(capsys.readouterr().out.split())
 
 
 def test_json_report_goes_to_stdout(skill_path: Path, capsys) -> None:

@@ -11,7 +11,6 @@ from rich.console import Console
 
 from praxis_cli.errors import PraxisError
 
-
 NON_TERMINAL_WIDTH = 132
 """Columns of the console when stderr is not a terminal (a log file, CI): rich's 80 would fold the tables."""
 

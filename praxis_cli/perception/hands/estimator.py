@@ -16,7 +16,7 @@ from praxis_cli.errors import InvalidInputError
 from praxis_cli.geometry import Side
 from praxis_cli.perception.hands.depth_lift import lift_landmarks
 from praxis_cli.perception.hands.fit import ClipObservations, FitResult, fit_hand
-from praxis_cli.perception.hands.sides import assign_sides, in_image
+from praxis_cli.perception.hands.sides import assign_sides, in_image, of_hand_size
 from praxis_cli.perception.hands.track import HandObservation, HandOptions, HandTrack
 from praxis_cli.perception.hands.track_topic import TrackedHand, read_hand_track
 from praxis_cli.recording import Intrinsics
@@ -116,6 +116,8 @@ def tracks_from_observations(
     dt_s = float(np.median(np.diff(t_s))) if len(t_s) > 1 else 1.0 / 30.0
     max_gap = max(int(round(options.max_gap_s / max(dt_s, 1e-6))), 0)
     frames = in_image(frames, intrinsics.width, intrinsics.height, options.edge_margin_px)
+    if options.min_size_ratio is not None:
+        frames = of_hand_size(frames, intrinsics.fx, options.min_size_ratio)
     stationary = None if options.stationary_s is None else max(round(options.stationary_s / dt_s), 2)
     sides = assign_sides(
         frames, max_gap, min_stationary_frames=stationary, max_stationary_motion_px=options.stationary_motion_px,

@@ -10,10 +10,12 @@ a weak one from where the wrist is in the image (the head camera looks ahead of 
 hand works mostly in the right half; ``POSITION_GAIN``).
 Tracklets that overlap in time get different sides, the most certain tracklet first.
 
-Two kinds of detection are not the demonstrator's working hands and are dropped first: a hand whose wrist
+Three kinds of detection are not the demonstrator's working hands and are dropped first: a hand whose wrist
 landmark lies outside the image (a hand at the image edge, entering or resting there: its wrist, and so
-its pose, is a guess), and a tracklet that never moves (a resting hand, or a hand-like pattern in the
-scene), judged over at least ``min_stationary_frames``.
+its pose, is a guess), a hand far smaller than the demonstrator's (:func:`of_hand_size`: a hand-like
+pattern on an object, or keypoints collapsed onto a hand hidden behind what it holds), and a tracklet that
+never moves (a resting hand, or a hand-like pattern in the scene), judged over at least
+``min_stationary_frames``.
 """
 
 from __future__ import annotations
@@ -180,6 +182,41 @@ def in_image(
         [o for o in detections if np.all((o.landmarks_px[WRIST] >= lo) & (o.landmarks_px[WRIST] <= hi))]
         for detections in frames
     ]
+
+
+PALM_PAIRS = ((0, 5), (0, 9), (0, 13), (0, 17), (5, 17), (5, 9), (9, 13), (13, 17))
+"""Landmark pairs of the palm (wrist, MCPs) whose image distances measure a detection's size."""
+
+
+def metric_size_m(observation: HandObservation, fx_px: float) -> float:
+    """Median image distance of the palm pairs [px] times the hand's median lifted depth over ``fx_px`` [m].
+
+    About 0.046 m for the rendered 0.185 m hands at 0.4-0.7 m (1 % of them under 0.029 m, seen edge-on or
+    pointing at the camera); NaN where no landmark has a depth.
+    """
+    p = observation.landmarks_px
+    spread = np.median([np.linalg.norm(p[a] - p[b]) for a, b in PALM_PAIRS])
+    z = observation.points_camera[:, 2]
+    z = z[np.isfinite(z) & (observation.point_weight > 0)]
+    return float(spread * np.median(z) / fx_px) if len(z) else float("nan")
+
+
+def of_hand_size(frames: Sequence[Sequence[HandObservation]], fx_px: float,
+                 min_ratio: float) -> list[list[HandObservation]]:
+    """``frames`` without the detections under ``min_ratio`` of the clip's median :func:`metric_size_m`.
+
+    A person's hands do not shrink. Measured on the five sample demos (MediaPipe, 1,447 detections): at
+    0.55 no detection within 40 px of a true hand is dropped, and 23 of the 43 farther off are: pull_drawer's
+    hand-like pattern on the marked block (13 frames at scores up to 0.99, 0.40-0.55 of the median) and 8 of
+    hand_over's 12 frames of the right hand edge-on behind the cup, its keypoints collapsed 62-67 px off.
+    Detections without depth are kept.
+    """
+    sizes = [[metric_size_m(o, fx_px) for o in detections] for detections in frames]
+    known = [s for row in sizes for s in row if np.isfinite(s)]
+    if not known:
+        return [list(d) for d in frames]
+    floor = min_ratio * float(np.median(known))
+    return [[o for o, s in zip(d, row, strict=True) if not s < floor] for d, row in zip(frames, sizes, strict=True)]
 
 
 def is_stationary(observations: Sequence[HandObservation], min_frames: int, max_motion_px: float) -> bool:

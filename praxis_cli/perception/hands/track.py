@@ -144,6 +144,8 @@ class HandOptions:
         stationary_s: Tracklets seen over at least this long that never move by ``stationary_motion_px``
             are dropped (a resting hand or a hand-like pattern) [s]; None keeps them.
         stationary_motion_px: See ``stationary_s`` [px].
+        min_size_ratio: Detections whose metric size (image spread of the palm times its depth) is under this
+            share of the clip's median are dropped (``sides.of_hand_size``); None keeps them.
         fit: Fit settings.
         seed: Seed for estimators with random sources (the MediaPipe + fit pipeline has none).
         working_sides: The sides the task's steps use (compile fills it from the task template); with one
@@ -158,6 +160,7 @@ class HandOptions:
     edge_margin_px: float = 0.0
     stationary_s: float | None = 1.5
     stationary_motion_px: float = 10.0
+    min_size_ratio: float | None = 0.55
     fit: FitOptions = field(default_factory=FitOptions)
     seed: int = 0
     working_sides: tuple[Side, ...] | None = None

@@ -174,3 +174,25 @@ def test_a_brief_ambiguous_hand_near_the_images_right_edge_is_the_right_hand() -
     assert -4 * POSITION_GAIN * (280.0 / 320.0) < geometry_and_labels < 0.0  # left, by less than the position
     assert all(o is None for o in assign_sides(frames, max_gap_frames=5)[Side.RIGHT])
     assert all(o is None for o in assign_sides(frames, max_gap_frames=5, center_u=320.0)[Side.LEFT])
+
+
+def _shrunk(o, factor: float):
+    centre = o.landmarks_px.mean(axis=0)
+    return dataclasses.replace(o, landmarks_px=centre + factor * (o.landmarks_px - centre))
+
+
+def test_a_detection_far_smaller_than_the_clips_hands_is_dropped_and_one_without_depth_kept() -> None:
+    from praxis_cli.perception.hands.sides import metric_size_m, of_hand_size
+    from tests.perception.hands.clips import INTRINSICS
+
+    right = make_clip(30, Side.RIGHT, seed=12, missing_rate=0.0)
+    hands = [o for o in right.observations if o is not None]
+    undepthed = dataclasses.replace(_shrunk(hands[0], 0.3), points_camera=np.full((21, 3), np.nan))
+    frames = [[o, _shrunk(o, 0.35)] if i % 3 == 0 else [_shrunk(o, 0.9)] for i, o in enumerate(hands)]
+    frames[1].append(undepthed)
+    kept = of_hand_size(frames, INTRINSICS.fx, 0.55)
+    assert [len(f) for f in kept] == [1 if i % 3 == 0 else len(f) for i, f in enumerate(frames)]
+    assert all(f[0] is frames[i][0] for i, f in enumerate(kept))
+    assert np.isnan(metric_size_m(undepthed, INTRINSICS.fx))
+    # the measure is metric: 0.175 m hands at 0.4-0.7 m measure their palm, a few centimetres
+    assert 0.02 < metric_size_m(hands[0], INTRINSICS.fx) < 0.08

@@ -152,7 +152,8 @@ def runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def hidden_holder(seen_in_run: Mapping[Side, int], run_length: int, working: Sequence[Side],
-                  object_y_m: float, around: tuple[Side | None, Side | None] = (None, None)) -> Side | None:
+                  object_y_m: float, around: tuple[Side | None, Side | None] = (None, None),
+                  busy: Sequence[Side] = ()) -> Side | None:
     """The side that holds through a run no seen hand accounts for, or None (see the module doc).
 
     Args:
@@ -162,7 +163,12 @@ def hidden_holder(seen_in_run: Mapping[Side, int], run_length: int, working: Seq
         object_y_m: The object's robot-frame y at the run's start [m] (positive: the robot's left).
         around: The side seen holding just before and just after the run (None: none). A side seen holding
             on both sides of the run held it through (its hand was lost behind the object).
+        busy: Sides holding another object through most of the run (a hold completed before): never the
+            holder. Their completed frames count as unseen, so without this a hand carrying the cup would be
+            given the bottle too (Pour Water rendered with 0.16 m hands: the left, holding the cup, took the
+            bottle's pour from the right, 80-190 mm off).
     """
+    working = [s for s in working if s not in busy]
     if around[0] is not None and around[0] == around[1] and around[0] in working:
         return around[0]
     candidates = [s for s in working if seen_in_run.get(s, 0) < run_length / 2]
@@ -220,10 +226,21 @@ def _around(held: Mapping[Side, np.ndarray], a: int, b: int) -> tuple[Side | Non
     return at(a - 1), at(b + 1)
 
 
+def _busy(earlier: Sequence[HeldHand], run: np.ndarray) -> list[Side]:
+    """The sides whose holds of other objects (``earlier``) cover more than half of ``run`` (frame indices)."""
+    def covered(side: Side) -> int:
+        spans = [h.frames for h in earlier if h.side is side]
+        return int(sum(np.count_nonzero((run >= a) & (run <= b)) for a, b in spans))
+    return [s for s in Side if covered(s) > len(run) / 2]
+
+
 def _complete_object(tracks: dict[Side, HandTrack], template: HandTrack, observations: ObjectObservations,
                      name: str, bounds: ObjectBounds, working: Sequence[Side],
-                     T_robot_camera: np.ndarray) -> list[HeldHand]:
-    """Complete the hidden holds of one object in ``tracks`` (in place); the holds completed."""
+                     T_robot_camera: np.ndarray, earlier: Sequence[HeldHand] = ()) -> list[HeldHand]:
+    """Complete the hidden holds of one object in ``tracks`` (in place); the holds completed.
+
+    ``earlier``: the holds of other objects completed before (their hands are busy, :func:`hidden_holder`).
+    """
     t_s = np.asarray(template.t_s)
     dt = float(np.median(np.diff(t_s))) if len(t_s) > 1 else 1.0 / 30.0
     span = carry_span(observations, name, T_robot_camera, t_s)
@@ -242,7 +259,7 @@ def _complete_object(tracks: dict[Side, HandTrack], template: HandTrack, observa
         seen = {s: int(seen_frames(tracks.get(s), run).sum()) for s in Side}
         y = float((T_robot_camera @ T_co[a])[1, 3])
         around = _around(held, a, b)
-        side = hidden_holder(seen, len(run), working, y, around)
+        side = hidden_holder(seen, len(run), working, y, around, _busy(earlier, run))
         if side is not None and around[1] not in (None, side):  # handed over: let go once the taker has closed
             b = min(b + int(round(HANDOFF_S / dt)), len(frames) - 1)
             run = frames[a:b + 1]
@@ -283,7 +300,7 @@ def complete_held_hands(hands: Mapping[Side, HandTrack], observations: ObjectObs
     for obj in task.objects:
         if not obj.fixed and obj.name in bounds and observations.seen(obj.name) >= 2:
             held += _complete_object(tracks, template, observations, obj.name, bounds[obj.name], working,
-                                     T_robot_camera)
+                                     T_robot_camera, held)
     return tracks, tuple(held)
 
 

@@ -161,6 +161,23 @@ def test_the_hidden_holder(seen, around, y, expected):
     assert hh.hidden_holder(seen, 50, (Side.LEFT, Side.RIGHT), y, around) is expected
 
 
+def test_a_hand_busy_with_another_object_is_never_the_hidden_holder():
+    seen = {Side.LEFT: 0, Side.RIGHT: 7}  # the left's frames completed for the cup count as unseen
+    both = (Side.LEFT, Side.RIGHT)
+    assert hh.hidden_holder(seen, 39, both, 0.1) is Side.LEFT
+    assert hh.hidden_holder(seen, 39, both, 0.1, busy=[Side.LEFT]) is Side.RIGHT
+    assert hh.hidden_holder(seen, 39, both, 0.1, (Side.LEFT, Side.LEFT), busy=[Side.LEFT]) is Side.RIGHT
+    assert hh.hidden_holder(seen, 39, both, 0.1, busy=both) is None
+
+
+def test_busy_sides_are_those_whose_earlier_holds_cover_most_of_the_run():
+    cup = hh.HeldHand(Side.LEFT, "cup", (103, 191), "sightings", np.eye(4), np.arange(103, 192))
+    run = np.arange(124, 163)
+    assert hh._busy([cup], run) == [Side.LEFT]
+    assert hh._busy([cup], np.arange(60, 120)) == []  # 17 of 60 frames
+    assert hh._busy([], run) == []
+
+
 def test_a_one_armed_task_never_completes_the_other_side():
     assert hh.hidden_holder({Side.LEFT: 0, Side.RIGHT: 0}, 50, (Side.RIGHT,), 0.2) is Side.RIGHT
     assert hh.hidden_holder({Side.RIGHT: 40}, 50, (Side.RIGHT,), 0.2) is None

@@ -8,7 +8,8 @@ against the palmar normal (:func:`.hand_frame.chirality` of the lifted 3D points
 palm is from edge-on (:func:`.hand_frame.edge_on_confidence`), MediaPipe's label weighted by its log-odds, and
 a weak one from where the wrist is in the image (the head camera looks ahead of the demonstrator, so a right
 hand works mostly in the right half; ``POSITION_GAIN``).
-Tracklets that overlap in time get different sides, the most certain tracklet first.
+Tracklets that overlap in time get different sides, the most certain tracklet first; one sure of a side that
+is taken is dropped rather than given the other (``FALLBACK_MAX_MEAN_VOTE``).
 
 Three kinds of detection are not the demonstrator's working hands and are dropped first: a hand whose wrist
 landmark lies outside the image (a hand at the image edge, entering or resting there: its wrist, and so
@@ -47,6 +48,14 @@ MAX_TRIMMED_OVERLAP = 0.1
 """A tracklet whose preferred side is taken in at most this share of its frames keeps the side without them:
 one hand's track split where it jumped, with a few duplicate frames at the seam (manipulate_pipette's right
 hand: 57 and 47 frames overlapping in 4, all voting right), is not two hands."""
+
+
+FALLBACK_MAX_MEAN_VOTE = 0.8
+"""A tracklet whose side is taken where it is seen gets the other side only if its mean vote per frame is at most
+this; one more certain of its side is dropped (a duplicate or a false hand, not the other hand). Over the 25
+renders of the accuracy benchmark (the samples and their variants) the other-side assignments have mean votes
+0.14-0.40, except two single frames at the image's right edge on Pull Drawer with 0.21 m hands (1.21, 1.40,
+beside the right hand's track): given to the left, they put its wrist 37 cm from the true one."""
 
 
 @dataclass(eq=False)  # compared by identity
@@ -265,7 +274,7 @@ def assign_sides(
             if side is preferred and 0 < len(shared) <= MAX_TRIMMED_OVERLAP * len(tracklet.observations):
                 tracklet = _Tracklet([o for o in tracklet.observations if o.frame not in shared])
                 shared = set()
-            if not shared:
+            if not shared and (side is preferred or abs(vote) <= FALLBACK_MAX_MEAN_VOTE * len(tracklet.observations)):
                 chosen.append((tracklet, side))
                 break
     out: dict[Side, list[HandObservation | None]] = {s: [None] * len(frames) for s in Side}

@@ -82,6 +82,15 @@ def test_a_duplicate_detection_of_one_hand_is_dropped() -> None:
     assert all(o.score == 0.95 for o in assigned[Side.RIGHT])
 
 
+def test_a_single_frame_sure_of_a_taken_side_is_dropped_not_given_the_other() -> None:
+    right = make_clip(12, Side.RIGHT, seed=13, view_rpy=FACE_ON_RPY, missing_rate=0.0)
+    frames = [[o] for o in right.observations]
+    frames[5].append(_at(right.observations[5], (150.0, 60.0)))  # a second right hand, for one frame
+    assigned = assign_sides(frames, max_gap_frames=3)
+    assert all(o is None for o in assigned[Side.LEFT])
+    assert all(a is o for a, o in zip(assigned[Side.RIGHT], right.observations, strict=True))
+
+
 def _at(o, shift_px):
     return dataclasses.replace(o, landmarks_px=o.landmarks_px + np.asarray(shift_px, dtype=float))
 

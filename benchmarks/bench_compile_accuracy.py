@@ -78,10 +78,11 @@ def _print_targets(rows: list[tuple[str, dict]]) -> None:
     print("\ntargets missed per arm (issue 4, section 9):")
     for name, errors in rows:
         print(f"  {name:34s} {', '.join(missed(errors)) or 'none'}")
-    print("arms meeting each target:")
+    print("arms meeting each target; the statistic over every arm's samples pooled:")
     for t in TARGETS:
         met = sum(not missed(e, (t,)) for _, e in rows)
-        print(f"  {t.label():28s} {met:2d} of {len(rows)}")
+        pooled = t.value({t.column: np.concatenate([np.ravel(e[t.column]) for _, e in rows])}) if rows else np.nan
+        print(f"  {t.label():28s} {met:2d} of {len(rows)}   pooled {pooled:6.1f}")
 
 
 def _print_demo(path: Path, r: dict) -> None:

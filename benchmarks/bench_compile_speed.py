@@ -12,7 +12,9 @@
 3. Peak RSS of a long recording (the sample demos' frames concatenated to ``--long-s`` seconds, with both
    tracks), one child process per mode (``ru_maxrss``), and its frames per second.
 Stage times come from wrapping the stage functions with timers (no change to the library); a warm-up
-compile first loads the libraries, so no figure includes the interpreter or import start-up.
+compile first loads the libraries, so no figure includes the interpreter or import start-up. Decoding and ArUco
+run on worker threads beside the hand detector (``compile/perceive.py``), so the stage times add up to more
+than the wall time and "other" is then not shown.
 """
 
 from __future__ import annotations

@@ -10,7 +10,11 @@ does not read the frames either (a recorded hand track with camera-frame points)
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Iterator, Mapping
+import queue
+import threading
+from collections import deque
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -59,8 +63,8 @@ class FrameTap:
         return getattr(self._recording, name)
 
     def frames(self) -> Iterator[Any]:
-        """The recording's frames, each shown to the callback the first time it passes."""
-        for frame in self._recording.frames():
+        """The recording's frames (decoded ahead on a worker thread), each shown to the callback once."""
+        for frame in prefetched(self._recording.frames(), PREFETCH_FRAMES):
             if frame.index == self.count:
                 self._on_frame(frame)
                 self.count += 1
@@ -116,24 +120,108 @@ def perceive(recording: Any, task: Any, options: CompileOptions, estimator: Any 
     tracker = None if recorded is not None else ObjectTracker(marker_specs(task), intr.K, intr.distortion)
     masks: list[np.ndarray] = []
     total = max(int(getattr(recording, "color_count", 0)), 1)
+    with _Background(tracker.observe if tracker is not None else None) as aruco:
 
-    def on_frame(frame: Any) -> None:
-        if tracker is not None:
-            tracker.observe(frame.index, frame.color_rgb, frame.depth_mm)
-        c = DEPTH_CELL_PX // 2
-        masks.append(frame.depth_mm[c::DEPTH_CELL_PX, c::DEPTH_CELL_PX] > 0)
-        if progress is not None:
-            progress(frame.index + 1, total)
+        def on_frame(frame: Any) -> None:
+            aruco.submit(frame.index, frame.color_rgb, frame.depth_mm)
+            c = DEPTH_CELL_PX // 2
+            masks.append(frame.depth_mm[c::DEPTH_CELL_PX, c::DEPTH_CELL_PX] > 0)
+            if progress is not None:
+                progress(frame.index + 1, total)
 
-    tap = FrameTap(recording, on_frame)
-    estimator = estimator or _default_estimator()
-    hands = dict(estimator.estimate(tap, _maybe_options(options)))
-    for _ in tap.frames() if tap.count == 0 and tracker is not None else ():
-        pass
+        tap = FrameTap(recording, on_frame)
+        estimator = estimator or _default_estimator()
+        hands = dict(estimator.estimate(tap, _maybe_options(options)))
+        for _ in tap.frames() if tap.count == 0 and tracker is not None else ():
+            pass
     depth_valid = (np.stack(masks) if masks else np.zeros((0, 1, 1), dtype=bool)) if tap.count else None
     objects = recorded if tracker is None else tracker.result()
     return Perception(hands, objects, depth_valid, tap.count or _track_frames(hands, recording),
                       recording.T_robot_camera.as_matrix(), intr, intr.frame_id)
+
+
+PREFETCH_FRAMES = 4
+"""Frames decoded ahead of the hand detector (JPEG and depth decoding let go of the GIL: 0.9 s of a 250-frame
+sample demo overlaps MediaPipe)."""
+
+
+class _Failure:
+    def __init__(self, error: BaseException) -> None:
+        self.error = error
+
+
+def prefetched(items: Iterable[Any], depth: int) -> Iterator[Any]:
+    """``items`` in order, produced on a worker thread at most ``depth`` ahead; its errors re-raised here.
+
+    Leaving early (``break``, an error in the consumer) stops the worker before this generator closes.
+    """
+    out: queue.Queue = queue.Queue(maxsize=depth)
+    stop, end = threading.Event(), object()
+
+    def put(item: Any) -> bool:
+        while not stop.is_set():
+            try:
+                out.put(item, timeout=0.05)
+                return True
+            except queue.Full:
+                continue
+        return False
+
+    def produce() -> None:
+        try:
+            for item in items:
+                if not put(item):
+                    return
+            put(end)
+        except BaseException as err:  # noqa: BLE001 - handed to the consumer, which re-raises it
+            put(_Failure(err))
+
+    worker = threading.Thread(target=produce, name="praxis-decode", daemon=True)
+    worker.start()
+    try:
+        while (item := out.get()) is not end:
+            if isinstance(item, _Failure):
+                raise item.error
+            yield item
+    finally:
+        stop.set()
+        worker.join()
+
+
+class _Background:
+    """Runs ``work(*args)`` for each :meth:`submit` on one worker thread, in order, at most ``MAX_QUEUED`` behind.
+
+    ArUco on a frame (OpenCV, which lets go of the GIL) overlaps MediaPipe on the next: the two detectors took
+    5-6 and 16-18 ms a frame one after the other on a 2-core machine. One worker keeps the tracker's frames in
+    order (deterministic); the bound keeps memory flat when the hands come from a recorded track (no detector
+    to wait on). Leaving the block waits for the work and raises the first error it met.
+    """
+
+    MAX_QUEUED = 4
+
+    def __init__(self, work: Callable[..., None] | None) -> None:
+        self._work, self._pool, self._queued = work, None, deque()
+
+    def __enter__(self) -> _Background:
+        if self._work is not None:
+            self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="praxis-aruco")
+        return self
+
+    def submit(self, *args: Any) -> None:
+        if self._pool is None:
+            return
+        while len(self._queued) >= self.MAX_QUEUED:
+            self._queued.popleft().result()
+        self._queued.append(self._pool.submit(self._work, *args))
+
+    def __exit__(self, exc_type: object, *exc: object) -> None:
+        if self._pool is None:
+            return
+        try:
+            while self._queued and exc_type is None:  # after an error, what is still queued is dropped
+                self._queued.popleft().result()
+        finally:
+            self._pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _recorded_objects(recording: Any, task: Any, options: CompileOptions) -> ObjectObservations | None:

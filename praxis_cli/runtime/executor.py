@@ -64,6 +64,18 @@ def demo_object_poses(skill: Skill) -> dict[str, SE3]:
     return first
 
 
+def demo_final_poses(skill: Skill) -> dict[str, SE3]:
+    """Robot-frame pose of every object at its last appearance in the demonstration (where it is left)."""
+    last: dict[str, SE3] = {}
+    for kf in sorted([*skill.arms.left, *skill.arms.right], key=lambda kf: kf.t_s):
+        last.update({name: pose.to_se3() for name, pose in kf.object_poses.items()})
+    return last
+
+
+def _lying_text(fallen: dict[str, float]) -> str:
+    return ", ".join(f"the {name} lies {math.degrees(a):.0f} deg over" for name, a in fallen.items())
+
+
 def demo_object_positions(skill: Skill) -> dict[str, np.ndarray]:
     """Robot-frame position (3,) [m] of every object at its first appearance in the demonstration."""
     return {name: np.asarray(T.translation, float) for name, T in demo_object_poses(skill).items()}
@@ -136,6 +148,8 @@ class Executor:
             skill_rows, aborted = self._manipulate(skill)
             rows += skill_rows
         self._rest()
+        if skills and rows and all(r.success for r in rows):
+            rows[-1] = self._left_standing(skills, rows[-1])
         return RunResult(
             task=skills[0].task if skills else "", steps=tuple(rows), retries=self.retries,
             sim_time_s=self.loop.t_s - obs0.t_s, wall_time_s=time.perf_counter() - wall0,
@@ -326,20 +340,38 @@ class Executor:
         return rows, outcome.reason if outcome.abort else ""
 
     def _fallen(self, skill: Skill) -> bool:
-        """Whether an object the skill starts from has fallen over (``attempt.fallen_objects``; logged).
-
-        Confirmed on the next fresh estimate, so that one mistaken marker pose does not end the recovery.
-        """
-        first = demo_object_poses(skill)
-        fallen = fallen_objects(first, dict(self.loop.state.estimate.poses))
+        """Whether an object the skill starts from has fallen over (``attempt.fallen_objects``; logged)."""
+        fallen = self._lying(demo_object_poses(skill))
         if fallen:
-            again = fallen_objects(first, dict(self.loop.fresh_estimate().poses))
-            fallen = {name: again[name] for name in fallen if name in again}
-        if fallen:
-            lying = ", ".join(f"the {name} lies {math.degrees(a):.0f} deg over" for name, a in fallen.items())
-            self._event("manipulation", f"no restart: {lying}; the skill has no step that stands it up",
+            self._event("manipulation", f"no restart: {_lying_text(fallen)}; the skill has no step that stands it up",
                         {"fallen_deg": {n: math.degrees(a) for n, a in fallen.items()}})
         return bool(fallen)
+
+    def _lying(self, reference: dict[str, SE3]) -> dict[str, float]:
+        """Name -> tilt [rad] of the objects lying over against ``reference`` (``attempt.fallen_objects``).
+
+        Confirmed on the next fresh estimate, so that one mistaken marker pose does not decide.
+        """
+        fallen = fallen_objects(reference, dict(self.loop.state.estimate.poses))
+        if fallen:
+            again = fallen_objects(reference, dict(self.loop.fresh_estimate().poses))
+            fallen = {name: again[name] for name in fallen if name in again}
+        return fallen
+
+    def _left_standing(self, skills: Sequence[Skill], last: StepResult) -> StepResult:
+        """``last`` (the run's final step), failed if an object lies over once the arms are back at rest.
+
+        The keyframes' checks end with the last keyframe; the withdrawal and the rest posture come after.
+        Pour Water layout 19 (session 23): the right hand, withdrawing over the bottle it had put down, caught it
+        between its fingers, and the rest posture lifted it: every step passed, the bottle ended 58 deg over.
+        """
+        self.loop.fresh_estimate()
+        fallen = self._lying({n: T for skill in skills for n, T in demo_final_poses(skill).items()})
+        if not fallen:
+            return last
+        self._event("rest", f"after the run: {_lying_text(fallen)}",
+                    {"fallen_deg": {n: math.degrees(a) for n, a in fallen.items()}})
+        return replace(last, success=False, detail=f"after the run: {_lying_text(fallen)}")
 
     def _rest(self) -> None:
         """Back to the carry posture with open hands, within the limits."""

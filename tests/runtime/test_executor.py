@@ -436,3 +436,35 @@ def test_a_failure_that_leaves_the_objects_standing_is_retried():
     log = EventLog()
     result, _ = _run(verifier, RunConfig(navigate=False, calibrate=False), log=log)
     assert result.retries >= 1 and not any(t.startswith("no restart") for t in log.texts)
+
+
+def test_a_run_whose_object_lies_over_once_the_arms_are_at_rest_fails_its_last_step():
+    task = get_task("hand_over")
+
+    class KnocksTheCupOverAtTheEnd(AlwaysSucceeds):
+        def __init__(self, backend, after: int | None) -> None:
+            self.backend, self.calls, self.after = backend, 0, after
+
+        def verify(self, query):
+            self.calls += 1
+            if self.calls == self.after:  # the last check passes; the cup then lies on its side
+                self.backend.attached.pop("cup", None)
+                over = SE3.from_rpy_xyz((np.pi / 2, 0.0, 0.0), (0.0, 0.0, 0.0))
+                self.backend.world["cup"] = self.backend.world["cup"] @ over
+            return super().verify(query)
+
+    def run(after, log=None):
+        backend = GraspingFake(task.default_layout().poses)
+        backend.connect()
+        verifier = KnocksTheCupOverAtTheEnd(backend, after)
+        executor = Executor(backend, OracleEstimator(backend.object_poses, EXACT), TargetSeekingPlanner(), verifier,
+                            RunConfig(navigate=False, max_retries=0), log=log)
+        return executor.run([task_skill("hand_over")]), verifier.calls
+
+    standing, calls = run(None)
+    assert standing.success
+    log = EventLog()
+    lying, _ = run(calls, log)
+    assert not lying.success and all(r.success for r in lying.steps[:-1])
+    assert lying.steps[-1].detail.startswith("after the run: the cup lies 90 deg over")
+    assert any(t.startswith("after the run: the cup lies 90 deg over") for t in log.texts)

@@ -64,14 +64,6 @@ def demo_object_poses(skill: Skill) -> dict[str, SE3]:
     return first
 
 
-def demo_final_poses(skill: Skill) -> dict[str, SE3]:
-    """Robot-frame pose of every object at its last appearance in the demonstration (where it is left)."""
-    last: dict[str, SE3] = {}
-    for kf in sorted([*skill.arms.left, *skill.arms.right], key=lambda kf: kf.t_s):
-        last.update({name: pose.to_se3() for name, pose in kf.object_poses.items()})
-    return last
-
-
 def _lying_text(fallen: dict[str, float]) -> str:
     return ", ".join(f"the {name} lies {math.degrees(a):.0f} deg over" for name, a in fallen.items())
 
@@ -364,9 +356,12 @@ class Executor:
         The keyframes' checks end with the last keyframe; the withdrawal and the rest posture come after.
         Pour Water layout 19 (session 23): the right hand, withdrawing over the bottle it had put down, caught it
         between its fingers, and the rest posture lifted it: every step passed, the bottle ended 58 deg over.
+        The reference is each object's attitude where the demonstration first saw it (the tasks put their objects
+        down as they stood); its pose at the last keyframe would not do: that keyframe may still carry it (the
+        scripted Pour Water's last bottle pose is tilted for the pour, 90 deg from the bottle set down).
         """
         self.loop.fresh_estimate()
-        fallen = self._lying({n: T for skill in skills for n, T in demo_final_poses(skill).items()})
+        fallen = self._lying({n: T for skill in skills for n, T in demo_object_poses(skill).items()})
         if not fallen:
             return last
         self._event("rest", f"after the run: {_lying_text(fallen)}",

@@ -123,7 +123,7 @@ def main() -> None:
         try:
             r = evaluate(path, task, GroundTruthEstimator(path) if args.gt_hands else None)
         except PraxisError as err:
-            print(f"{path.stem[:18]:18s} does not compile: {err}")
+            print(f"{path.stem[:30]:30s} does not compile: {err}")
             continue
         _print_demo(path, r)
         rows += [(f"{path.stem} {side}", r[side]) for side in ("left", "right") if side in r]

@@ -13,7 +13,7 @@
    tracks), one child process per mode (``ru_maxrss``), and its frames per second.
 Stage times come from wrapping the stage functions with timers (no change to the library); a warm-up
 compile first loads the libraries, so no figure includes the interpreter or import start-up. Decoding and ArUco
-run on worker threads beside the hand detector (``compile/perceive.py``), so the stage times add up to more
+run on a worker thread beside the hand detector (``compile/perceive.py``), so the stage times add up to more
 than the wall time and "other" is then not shown.
 """
 

@@ -12,9 +12,7 @@ from __future__ import annotations
 import dataclasses
 import queue
 import threading
-from collections import deque
 from collections.abc import Callable, Iterable, Iterator, Mapping
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -54,20 +52,33 @@ class Perception:
 
 
 class FrameTap:
-    """A recording whose ``frames()`` also runs a per-frame callback (once per frame index)."""
+    """A recording whose ``frames()`` also runs per-frame callbacks (once per frame index).
 
-    def __init__(self, recording: Any, on_frame: Callable[[Any], None]) -> None:
-        self._recording, self._on_frame, self.count = recording, on_frame, 0
+    The frames are decoded on a worker thread, up to ``PREFETCH_FRAMES`` ahead of the consumer (the hand
+    detector), and ``ahead`` (ArUco) runs there too, in frame order; ``on_frame`` runs on the consumer's thread.
+    """
+
+    def __init__(self, recording: Any, on_frame: Callable[[Any], None],
+                 ahead: Callable[[Any], None] | None = None) -> None:
+        self._recording, self._on_frame, self._ahead = recording, on_frame, ahead
+        self.count, self._ahead_count = 0, 0
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self._recording, name)
 
     def frames(self) -> Iterator[Any]:
-        """The recording's frames (decoded ahead on a worker thread), each shown to the callback once."""
-        for frame in prefetched(self._recording.frames(), PREFETCH_FRAMES):
+        """The recording's frames, each shown to the callbacks the first time it passes."""
+        for frame in prefetched(self._prepared(), PREFETCH_FRAMES):
             if frame.index == self.count:
                 self._on_frame(frame)
                 self.count += 1
+            yield frame
+
+    def _prepared(self) -> Iterator[Any]:
+        for frame in self._recording.frames():
+            if self._ahead is not None and frame.index == self._ahead_count:
+                self._ahead(frame)
+                self._ahead_count += 1
             yield frame
 
 
@@ -120,20 +131,21 @@ def perceive(recording: Any, task: Any, options: CompileOptions, estimator: Any 
     tracker = None if recorded is not None else ObjectTracker(marker_specs(task), intr.K, intr.distortion)
     masks: list[np.ndarray] = []
     total = max(int(getattr(recording, "color_count", 0)), 1)
-    with _Background(tracker.observe if tracker is not None else None) as aruco:
 
-        def on_frame(frame: Any) -> None:
-            aruco.submit(frame.index, frame.color_rgb, frame.depth_mm)
-            c = DEPTH_CELL_PX // 2
-            masks.append(frame.depth_mm[c::DEPTH_CELL_PX, c::DEPTH_CELL_PX] > 0)
-            if progress is not None:
-                progress(frame.index + 1, total)
+    def on_frame(frame: Any) -> None:
+        c = DEPTH_CELL_PX // 2
+        masks.append(frame.depth_mm[c::DEPTH_CELL_PX, c::DEPTH_CELL_PX] > 0)
+        if progress is not None:
+            progress(frame.index + 1, total)
 
-        tap = FrameTap(recording, on_frame)
-        estimator = estimator or _default_estimator()
-        hands = dict(estimator.estimate(tap, _maybe_options(options)))
-        for _ in tap.frames() if tap.count == 0 and tracker is not None else ():
-            pass
+    def aruco(frame: Any) -> None:
+        tracker.observe(frame.index, frame.color_rgb, frame.depth_mm)
+
+    tap = FrameTap(recording, on_frame, aruco if tracker is not None else None)
+    estimator = estimator or _default_estimator()
+    hands = dict(estimator.estimate(tap, _maybe_options(options)))
+    for _ in tap.frames() if tap.count == 0 and tracker is not None else ():
+        pass
     depth_valid = (np.stack(masks) if masks else np.zeros((0, 1, 1), dtype=bool)) if tap.count else None
     objects = recorded if tracker is None else tracker.result()
     return Perception(hands, objects, depth_valid, tap.count or _track_frames(hands, recording),
@@ -141,8 +153,8 @@ def perceive(recording: Any, task: Any, options: CompileOptions, estimator: Any 
 
 
 PREFETCH_FRAMES = 4
-"""Frames decoded ahead of the hand detector (JPEG and depth decoding let go of the GIL: 0.9 s of a 250-frame
-sample demo overlaps MediaPipe)."""
+"""Frames decoded (and marker-tracked) ahead of the hand detector: JPEG and depth decoding and OpenCV's ArUco let
+go of the GIL, so on 2 cores their 0.9-1.3 s and 1.3-1.9 s of a 250-frame sample demo overlap MediaPipe's 4-5 s."""
 
 
 class _Failure:
@@ -186,42 +198,6 @@ def prefetched(items: Iterable[Any], depth: int) -> Iterator[Any]:
     finally:
         stop.set()
         worker.join()
-
-
-class _Background:
-    """Runs ``work(*args)`` for each :meth:`submit` on one worker thread, in order, at most ``MAX_QUEUED`` behind.
-
-    ArUco on a frame (OpenCV, which lets go of the GIL) overlaps MediaPipe on the next: the two detectors took
-    5-6 and 16-18 ms a frame one after the other on a 2-core machine. One worker keeps the tracker's frames in
-    order (deterministic); the bound keeps memory flat when the hands come from a recorded track (no detector
-    to wait on). Leaving the block waits for the work and raises the first error it met.
-    """
-
-    MAX_QUEUED = 4
-
-    def __init__(self, work: Callable[..., None] | None) -> None:
-        self._work, self._pool, self._queued = work, None, deque()
-
-    def __enter__(self) -> _Background:
-        if self._work is not None:
-            self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="praxis-aruco")
-        return self
-
-    def submit(self, *args: Any) -> None:
-        if self._pool is None:
-            return
-        while len(self._queued) >= self.MAX_QUEUED:
-            self._queued.popleft().result()
-        self._queued.append(self._pool.submit(self._work, *args))
-
-    def __exit__(self, exc_type: object, *exc: object) -> None:
-        if self._pool is None:
-            return
-        try:
-            while self._queued and exc_type is None:  # after an error, what is still queued is dropped
-                self._queued.popleft().result()
-        finally:
-            self._pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _recorded_objects(recording: Any, task: Any, options: CompileOptions) -> ObjectObservations | None:

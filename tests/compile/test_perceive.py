@@ -6,7 +6,7 @@ import threading
 
 import pytest
 
-from praxis_cli.compile.perceive import _Background, prefetched
+from praxis_cli.compile.perceive import FrameTap, prefetched
 
 
 def test_prefetched_items_come_in_order_from_another_thread() -> None:
@@ -48,20 +48,20 @@ def test_leaving_early_stops_the_producer() -> None:
     assert len(produced) <= 3 + 2 + 2  # the consumed, the queued and the one waiting to be queued
 
 
-def test_background_work_runs_in_submission_order_and_its_error_is_raised_on_leaving() -> None:
-    done = []
+def test_the_tap_runs_the_ahead_callback_on_the_worker_once_per_frame_and_the_other_on_the_consumer() -> None:
+    class Frame:
+        def __init__(self, index: int) -> None:
+            self.index = index
 
-    def work(k: int) -> None:
-        if k == 7:
-            raise RuntimeError("marker detector failed")
-        done.append(k)
+    class Recording:
+        def frames(self):
+            return (Frame(k) for k in range(20))
 
-    with pytest.raises(RuntimeError, match="marker detector failed"), _Background(work) as pool:
-        for k in range(10):
-            pool.submit(k)
-    assert done[:7] == list(range(7)) and 7 not in done and done == sorted(done)
-
-
-def test_background_without_work_does_nothing() -> None:
-    with _Background(None) as pool:
-        pool.submit(1, 2)
+    ahead, seen = [], []
+    tap = FrameTap(Recording(), lambda f: seen.append((f.index, threading.current_thread())),
+                   lambda f: ahead.append((f.index, threading.current_thread())))
+    for _ in range(2):  # a second pass shows nothing again
+        assert [f.index for f in tap.frames()] == list(range(20))
+    assert [k for k, _ in ahead] == [k for k, _ in seen] == list(range(20))
+    assert all(t is not threading.current_thread() for _, t in ahead)
+    assert all(t is threading.current_thread() for _, t in seen)

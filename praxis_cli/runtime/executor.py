@@ -335,9 +335,12 @@ class Executor:
         """Whether an object the skill starts from has fallen over (``attempt.fallen_objects``; logged)."""
         fallen = self._lying(demo_object_poses(skill))
         if fallen:
-            self._event("manipulation", f"no restart: {_lying_text(fallen)}; the skill has no step that stands it up",
-                        {"fallen_deg": {n: math.degrees(a) for n, a in fallen.items()}})
+            self._lying_event("manipulation", f"no restart: {_lying_text(fallen)}; the skill has no step that stands "
+                              "it up", fallen)
         return bool(fallen)
+
+    def _lying_event(self, stage: str, text: str, fallen: dict[str, float]) -> None:
+        self._event(stage, text, {"fallen_deg": {n: math.degrees(a) for n, a in fallen.items()}})
 
     def _lying(self, reference: dict[str, SE3]) -> dict[str, float]:
         """Name -> tilt [rad] of the objects lying over against ``reference`` (``attempt.fallen_objects``).
@@ -364,9 +367,9 @@ class Executor:
         fallen = self._lying({n: T for skill in skills for n, T in demo_object_poses(skill).items()})
         if not fallen:
             return last
-        self._event("rest", f"after the run: {_lying_text(fallen)}",
-                    {"fallen_deg": {n: math.degrees(a) for n, a in fallen.items()}})
-        return replace(last, success=False, detail=f"after the run: {_lying_text(fallen)}")
+        detail = f"after the run: {_lying_text(fallen)}"
+        self._lying_event("rest", detail, fallen)
+        return replace(last, success=False, detail=detail)
 
     def _rest(self) -> None:
         """Back to the carry posture with open hands, within the limits."""
